@@ -1,0 +1,31 @@
+# Compiler flags shared by every DropD target. They are attached to an interface target, not set
+# globally, so third-party headers (included as SYSTEM through imported targets) never break -Werror.
+add_library(dropd_compile_options INTERFACE)
+target_compile_options(dropd_compile_options INTERFACE -Wall -Wextra -Wpedantic)
+if(DROPD_WERROR)
+  target_compile_options(dropd_compile_options INTERFACE -Werror)
+endif()
+
+if(DROPD_SANITIZE AND DROPD_TSAN)
+  message(FATAL_ERROR "DROPD_SANITIZE and DROPD_TSAN cannot be combined")
+endif()
+if(DROPD_SANITIZE)
+  message(STATUS "DropD: building with ASan + UBSan")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(DROPD_TSAN)
+  message(STATUS "DropD: building with ThreadSanitizer")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+# Helper: one static library per layer, with the shared options and the src/ include root.
+function(dropd_add_layer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(dropd_${name} STATIC ${ARG_SOURCES})
+  add_library(dropd::${name} ALIAS dropd_${name})
+  target_include_directories(dropd_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(dropd_${name} PUBLIC ${ARG_DEPS} PRIVATE dropd_compile_options)
+  set_target_properties(dropd_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()

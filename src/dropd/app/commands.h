@@ -1,0 +1,17 @@
+#pragma once
+
+// Each `dropd` subcommand lives in its own <name>_command.cc and registers itself on the CLI11 app
+// through one of these functions. The callback runs the command and returns the process exit code.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace dropd::app {
+
+// Set by a command's callback; read by main() after parsing.
+using CommandRunner = std::function<int()>;
+
+void AddEvalCommand(CLI::App& app, CommandRunner* runner);
+
+}  // namespace dropd::app

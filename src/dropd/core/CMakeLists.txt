@@ -1,0 +1,18 @@
+dropd_add_layer(core
+  SOURCES
+    camera_presets.cc
+    logging.cc
+    pinhole_camera.cc
+    resource_paths.cc
+    rigid3d.cc
+    sim3d.cc
+    so3.cc
+    statistics.cc
+    thread_pool.cc
+    yaml_reader.cc
+  DEPS
+    Eigen3::Eigen
+    opencv_core
+    spdlog::spdlog
+    yaml-cpp
+    Threads::Threads)

@@ -1,0 +1,1 @@
+# Layer 'eval': sources are added as the layer is built.

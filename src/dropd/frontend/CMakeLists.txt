@@ -1,0 +1,1 @@
+# Layer 'frontend': sources are added as the layer is built.

@@ -1,0 +1,1 @@
+# Layer 'perception': sources are added as the layer is built.

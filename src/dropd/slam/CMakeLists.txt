@@ -1,0 +1,1 @@
+# Layer 'slam': sources are added as the layer is built.

@@ -1,0 +1,11 @@
+dropd_add_test_suite(dropd_core_tests
+  SOURCES
+    bounded_queue_test.cc
+    camera_test.cc
+    lie_test.cc
+    statistics_test.cc
+    thread_pool_test.cc
+    yaml_reader_test.cc
+  LIBS
+    dropd::core
+    opencv_calib3d)
