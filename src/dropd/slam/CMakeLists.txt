@@ -1,1 +1,29 @@
-# Layer 'slam': sources are added as the layer is built.
+dropd_add_layer(slam
+  SOURCES
+    depth_noise_model.cc
+    depth_scale_estimator.cc
+    descriptor.cc
+    descriptor_matcher.cc
+    feature_grid.cc
+    feature_set.cc
+    frame.cc
+    image_bounds.cc
+    keyframe.cc
+    local_bundle_adjuster.cc
+    local_mapper.cc
+    map.cc
+    map_point.cc
+    matcher_options.cc
+    pose_optimizer.cc
+    projection_matcher.cc
+    rotation_histogram.cc
+    scale_pyramid.cc
+    slam_system.cc
+    tracker.cc
+    triangulation.cc
+  DEPS
+    dropd::io
+    Ceres::ceres)
+if(TARGET dropd_frontend)
+  target_link_libraries(dropd_slam PUBLIC dropd::frontend)
+endif()

@@ -1,0 +1,68 @@
+#include "dropd/slam/depth_scale_estimator.h"
+
+#include <cmath>
+
+#include "dropd/core/errors.h"
+#include "dropd/core/statistics.h"
+
+namespace dropd::slam {
+
+DepthScaleMode ParseDepthScaleMode(const std::string& name) {
+  if (name == "raw") return DepthScaleMode::kRaw;
+  if (name == "global") return DepthScaleMode::kGlobal;
+  if (name == "map_consistent") return DepthScaleMode::kMapConsistent;
+  throw ConfigError("slam.depth_scale.mode", "expected raw|global|map_consistent, got '" + name + "'");
+}
+
+std::string DepthScaleModeName(DepthScaleMode mode) {
+  switch (mode) {
+    case DepthScaleMode::kRaw:
+      return "raw";
+    case DepthScaleMode::kGlobal:
+      return "global";
+    case DepthScaleMode::kMapConsistent:
+      return "map_consistent";
+  }
+  return "raw";
+}
+
+void DepthScaleOptions::Check() const {
+  if (!(global_factor > 0.0) || !std::isfinite(global_factor)) {
+    throw ConfigError("slam.depth_scale.global_factor", "must be a positive number");
+  }
+  if (min_samples < 3) throw ConfigError("slam.depth_scale.min_samples", "must be >= 3");
+  if (!(mad_threshold > 0.0)) throw ConfigError("slam.depth_scale.mad_threshold", "must be positive");
+  if (!(max_change > 0.0)) throw ConfigError("slam.depth_scale.max_change", "must be positive");
+  if (!(smoothing >= 0.0 && smoothing < 1.0)) throw ConfigError("slam.depth_scale.smoothing", "must be in [0, 1)");
+}
+
+DepthScaleEstimator::DepthScaleEstimator(const DepthScaleOptions& options)
+    : options_(options),
+      factor_(options.mode == DepthScaleMode::kRaw ? 1.0 : options.global_factor) {}
+
+std::optional<double> DepthScaleEstimator::Update(const std::vector<double>& map_depths,
+                                                  const std::vector<double>& raw_depths) {
+  if (options_.mode != DepthScaleMode::kMapConsistent) return std::nullopt;
+  std::vector<double> ratios;
+  ratios.reserve(map_depths.size());
+  for (std::size_t i = 0; i < map_depths.size() && i < raw_depths.size(); ++i) {
+    if (map_depths[i] > 0.0 && raw_depths[i] > 0.0) ratios.push_back(map_depths[i] / raw_depths[i]);
+  }
+  if (static_cast<int>(ratios.size()) < options_.min_samples) return std::nullopt;
+  const double median = stats::Median(ratios);
+  std::vector<double> deviations;
+  deviations.reserve(ratios.size());
+  for (double r : ratios) deviations.push_back(std::abs(r - median));
+  const double mad = stats::Median(deviations);
+  std::vector<double> kept;
+  for (double r : ratios) {
+    if (std::abs(r - median) <= options_.mad_threshold * mad + 1e-12) kept.push_back(r);
+  }
+  if (static_cast<int>(kept.size()) < options_.min_samples) return std::nullopt;
+  const double estimate = stats::Median(kept);
+  if (std::abs(estimate / factor_ - 1.0) > options_.max_change) return std::nullopt;
+  factor_ = options_.smoothing * factor_ + (1.0 - options_.smoothing) * estimate;
+  return factor_;
+}
+
+}  // namespace dropd::slam

@@ -1,0 +1,41 @@
+#pragma once
+
+// The immutable per-image feature data shared by a tracked Frame and the KeyFrame made from it:
+// undistorted keypoint positions, pyramid levels, orientations, descriptors, the measured (raw)
+// depth and the pixel colour. Depth corrections (scale) live in Frame/KeyFrame, not here.
+
+#include <opencv2/core.hpp>
+
+#include <memory>
+#include <vector>
+
+#include "dropd/core/pinhole_camera.h"
+#include "dropd/frontend/feature_frame.h"
+#include "dropd/slam/descriptor.h"
+#include "dropd/slam/feature_grid.h"
+
+namespace dropd::slam {
+
+struct FeatureSet {
+  AlignedVector<Vec2d> keypoints;  // undistorted pixel coordinates
+  AlignedVector<Vec2d> raw_keypoints;
+  std::vector<int> levels;
+  std::vector<float> angles;  // degrees
+  std::vector<Descriptor> descriptors;
+  std::vector<double> depths;  // metres as measured, 0 = none
+  std::vector<cv::Vec3b> colors;
+  FeatureGrid grid;
+
+  std::size_t size() const { return keypoints.size(); }
+  // Indices of keypoints within `radius` px of (x, y); levels outside [min_level, max_level] are
+  // skipped (a negative bound means unbounded).
+  std::vector<int> FeaturesInArea(double x, double y, double radius, int min_level = -1,
+                                  int max_level = -1) const;
+
+  // Builds from the front end's output; levels beyond the pyramid are clamped.
+  static std::shared_ptr<const FeatureSet> FromFeatureFrame(const frontend::FeatureFrame& frame,
+                                                            const PinholeCamera& camera,
+                                                            int num_levels, double grid_cell_px);
+};
+
+}  // namespace dropd::slam

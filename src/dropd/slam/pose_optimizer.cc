@@ -1,0 +1,124 @@
+#include "dropd/slam/pose_optimizer.h"
+
+#include <cmath>
+#include <limits>
+
+#include "dropd/core/errors.h"
+#include "dropd/core/so3.h"
+
+namespace dropd::slam {
+
+void PoseOptimizerOptions::Check() const {
+  if (rounds < 1) throw ConfigError("slam.pose_optimizer.rounds", "must be >= 1");
+  if (iterations_per_round < 1) throw ConfigError("slam.pose_optimizer.iterations_per_round", "must be >= 1");
+  if (!(chi2_2d > 0.0)) throw ConfigError("slam.pose_optimizer.chi2_2d", "must be positive");
+  if (!(chi2_3d > 0.0)) throw ConfigError("slam.pose_optimizer.chi2_3d", "must be positive");
+  if (!(initial_lambda >= 0.0)) throw ConfigError("slam.pose_optimizer.initial_lambda", "must be >= 0");
+}
+
+PoseOptimizer::PoseOptimizer(const PoseOptimizerOptions& options, const PinholeCamera& camera)
+    : options_(options), camera_(camera) {}
+
+void PoseOptimizer::Linearize(const Rigid3d& T_cam_world, const PoseObservation& obs,
+                              Vec3d* residual, Mat36d* jacobian) const {
+  const Vec3d p = T_cam_world * obs.point_world;
+  const double sqrt_info = std::sqrt(obs.inv_sigma2_px);
+  const Vec2d r_px = (camera_.ProjectUndistorted(p) - obs.pixel) * sqrt_info;
+  residual->head<2>() = r_px;
+  (*residual)(2) = obs.depth > 0.0 ? (p.z() - obs.depth) * obs.inv_sigma_depth : 0.0;
+  if (jacobian == nullptr) return;
+  // d p / d delta for T <- Exp(delta) * T: [I, -hat(p)].
+  Mat36d dp;
+  dp.leftCols<3>() = Mat3d::Identity();
+  dp.rightCols<3>() = -so3::Hat(p);
+  jacobian->topRows<2>() = sqrt_info * camera_.ProjectionJacobian(p) * dp;
+  jacobian->row(2) = obs.depth > 0.0 ? Eigen::Matrix<double, 1, 6>(obs.inv_sigma_depth * dp.row(2))
+                                     : Eigen::Matrix<double, 1, 6>::Zero();
+}
+
+double PoseOptimizer::Chi2(const Rigid3d& T_cam_world, const PoseObservation& obs) const {
+  const Vec3d p = T_cam_world * obs.point_world;
+  if (p.z() <= 0.0) return std::numeric_limits<double>::infinity();
+  Vec3d r;
+  Linearize(T_cam_world, obs, &r, nullptr);
+  return r.squaredNorm();
+}
+
+PoseOptimizationResult PoseOptimizer::Optimize(const Rigid3d& initial_T_cam_world,
+                                               const std::vector<PoseObservation>& observations,
+                                               const std::vector<bool>& initial_outliers) const {
+  PoseOptimizationResult result;
+  result.T_cam_world = initial_T_cam_world;
+  const std::size_t n = observations.size();
+  result.outliers = initial_outliers.size() == n ? initial_outliers : std::vector<bool>(n, false);
+  if (n == 0) return result;
+
+  // Robust cost of the current inlier set; Huber on the whitened residual norm.
+  const auto cost_of = [&](const Rigid3d& T, bool robust) {
+    double cost = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (result.outliers[i]) continue;
+      const double chi2 = Chi2(T, observations[i]);
+      const double delta2 = observations[i].depth > 0.0 ? options_.chi2_3d : options_.chi2_2d;
+      if (!robust || chi2 <= delta2) {
+        cost += chi2;
+      } else {
+        cost += 2.0 * std::sqrt(delta2 * chi2) - delta2;
+      }
+    }
+    return cost;
+  };
+
+  for (int round = 0; round < options_.rounds; ++round) {
+    const bool robust = options_.robust_in_last_round || round < options_.rounds - 1;
+    double lambda = options_.initial_lambda;
+    double cost = cost_of(result.T_cam_world, robust);
+    for (int it = 0; it < options_.iterations_per_round; ++it) {
+      Mat6d H = Mat6d::Zero();
+      Vec6d b = Vec6d::Zero();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (result.outliers[i]) continue;
+        Vec3d r;
+        Mat36d J;
+        Linearize(result.T_cam_world, observations[i], &r, &J);
+        const double chi2 = r.squaredNorm();
+        const double delta2 = observations[i].depth > 0.0 ? options_.chi2_3d : options_.chi2_2d;
+        const double w = (!robust || chi2 <= delta2) ? 1.0 : std::sqrt(delta2 / chi2);
+        H.noalias() += w * J.transpose() * J;
+        b.noalias() += w * J.transpose() * r;
+      }
+      bool improved = false;
+      for (int attempt = 0; attempt < 5 && !improved; ++attempt) {
+        Mat6d H_damped = H;
+        H_damped.diagonal() *= (1.0 + lambda);
+        const Vec6d delta = H_damped.ldlt().solve(-b);
+        if (!delta.allFinite()) break;
+        const Rigid3d candidate = Rigid3d::Exp(delta) * result.T_cam_world;
+        const double new_cost = cost_of(candidate, robust);
+        if (new_cost <= cost) {
+          result.T_cam_world = candidate;
+          improved = true;
+          lambda = std::max(lambda * 0.1, 1e-12);
+          const bool converged = delta.norm() < options_.convergence_step;
+          cost = new_cost;
+          if (converged) it = options_.iterations_per_round;
+        } else {
+          lambda = std::max(lambda * 10.0, 1e-6);
+        }
+      }
+      if (!improved) break;
+    }
+    // Re-classify every observation (outliers may come back) against the chi-square bound.
+    for (std::size_t i = 0; i < n; ++i) {
+      const double chi2 = Chi2(result.T_cam_world, observations[i]);
+      const double bound = observations[i].depth > 0.0 ? options_.chi2_3d : options_.chi2_2d;
+      result.outliers[i] = !(chi2 <= bound);
+    }
+    result.final_cost = cost;
+  }
+  result.num_inliers = 0;
+  for (bool o : result.outliers) result.num_inliers += !o;
+  return result;
+}
+
+}  // namespace dropd::slam

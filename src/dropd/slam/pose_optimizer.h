@@ -1,0 +1,64 @@
+#pragma once
+
+// Motion-only bundle adjustment: refines one camera pose T_cam_world from 2D-3D matches, using the
+// measured depth of each keypoint as an extra residual when it has one. Small dedicated
+// Gauss-Newton (Levenberg-Marquardt damped) with analytic Jacobians and a Huber kernel; several
+// rounds re-classify outliers by chi-square, as tracking must reject wrong matches without a
+// separate RANSAC. It is fast enough (~0.1 ms per iteration at 1000 matches) to run twice per frame.
+
+#include <vector>
+
+#include "dropd/core/pinhole_camera.h"
+#include "dropd/core/rigid3d.h"
+
+namespace dropd::slam {
+
+struct PoseObservation {
+  Vec3d point_world;
+  Vec2d pixel;                 // undistorted
+  double inv_sigma2_px = 1.0;  // 1 / pixel variance of the keypoint's level
+  double depth = 0.0;          // measured depth, 0 = none
+  double inv_sigma_depth = 0.0;
+};
+
+struct PoseOptimizerOptions {
+  int rounds = 4;                   // outlier re-classification rounds
+  int iterations_per_round = 10;    // LM iterations per round
+  double chi2_2d = 5.991;           // 95% chi-square, 2 DOF (reprojection only)
+  double chi2_3d = 7.815;           // 95% chi-square, 3 DOF (reprojection + depth)
+  bool robust_in_last_round = false;  // ORB-SLAM-style: drop the kernel once outliers are out
+  double initial_lambda = 1e-4;     // LM damping relative to the Hessian diagonal
+  double convergence_step = 1e-9;   // stop when the update norm falls below this
+
+  void Check() const;
+};
+
+struct PoseOptimizationResult {
+  Rigid3d T_cam_world;
+  std::vector<bool> outliers;
+  int num_inliers = 0;
+  double final_cost = 0.0;
+};
+
+class PoseOptimizer {
+ public:
+  PoseOptimizer(const PoseOptimizerOptions& options, const PinholeCamera& camera);
+
+  PoseOptimizationResult Optimize(const Rigid3d& initial_T_cam_world,
+                                  const std::vector<PoseObservation>& observations,
+                                  const std::vector<bool>& initial_outliers = {}) const;
+
+  // Whitened residual (2 or 3 rows, the depth row is 0 when there is no depth) and its Jacobian
+  // with respect to a left perturbation [translation; rotation] of T_cam_world. Public for the
+  // numeric-vs-analytic Jacobian test.
+  void Linearize(const Rigid3d& T_cam_world, const PoseObservation& obs, Vec3d* residual,
+                 Mat36d* jacobian) const;
+
+ private:
+  double Chi2(const Rigid3d& T_cam_world, const PoseObservation& obs) const;
+
+  PoseOptimizerOptions options_;
+  PinholeCamera camera_;
+};
+
+}  // namespace dropd::slam

@@ -1,0 +1,109 @@
+#include "dropd/slam/slam_system.h"
+
+#include <spdlog/spdlog.h>
+
+#include "dropd/core/errors.h"
+
+namespace dropd::slam {
+
+void SystemOptions::Check() const {
+  if (keyframe_queue_capacity < 1) throw ConfigError("slam.keyframe_queue_capacity", "must be >= 1");
+  if (!(pyramid_scale_factor > 1.0)) throw ConfigError("slam.pyramid_scale_factor", "must be > 1");
+  if (pyramid_levels < 1 || pyramid_levels > 16) throw ConfigError("slam.pyramid_levels", "must be in [1, 16]");
+  if (!(grid_cell_px > 0.0)) throw ConfigError("slam.grid_cell_px", "must be positive");
+  tracking.Check();
+  mapping.Check();
+  matcher.Check();
+  depth_noise.Check();
+}
+
+SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera,
+                       bool depth_is_sensor)
+    : options_(options),
+      camera_(camera),
+      bounds_(ImageBounds::FromCamera(camera)),
+      pyramid_(options.pyramid_scale_factor, options.pyramid_levels) {
+  options_.Check();
+  camera_.Check();
+  const DepthNoiseModel noise(options_.depth_noise);
+  tracker_ = std::make_unique<Tracker>(options_.tracking, &map_, camera_, bounds_, pyramid_,
+                                       options_.matcher, noise, depth_is_sensor);
+  mapper_ = std::make_unique<LocalMapper>(options_.mapping, &map_, camera_, bounds_, pyramid_,
+                                          options_.matcher, noise, depth_is_sensor,
+                                          options_.keyframe_queue_capacity);
+  if (options_.threaded) mapper_->Start();
+}
+
+SlamSystem::~SlamSystem() { Finish(); }
+
+void SlamSystem::SetKeyFrameConsumer(std::function<void(KeyFrame*)> consumer) {
+  mapper_->SetKeyFrameSink(std::move(consumer));
+}
+
+TrackingResult SlamSystem::Track(const frontend::FeatureFrame& frame) {
+  std::shared_ptr<const FeatureSet> features;
+  if (frame.ok()) {
+    features = FeatureSet::FromFeatureFrame(frame, camera_, pyramid_.num_levels, options_.grid_cell_px);
+  } else {
+    spdlog::warn("frame {}: {}; counted as lost", frame.index, frame.error);
+    features = std::make_shared<FeatureSet>();
+  }
+  TrackingResult result =
+      tracker_->Track(features, frame.index, frame.timestamp, !options_.threaded || mapper_->Idle());
+  if (result.new_keyframe != nullptr) {
+    if (options_.threaded) {
+      mapper_->Enqueue(result.new_keyframe);
+    } else {
+      mapper_->ProcessKeyFrame(result.new_keyframe);
+    }
+  }
+  return result;
+}
+
+void SlamSystem::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (mapper_->threaded()) {
+    mapper_->WaitUntilIdle();
+    mapper_->Stop();
+  }
+}
+
+io::Trajectory SlamSystem::CameraTrajectory() const {
+  std::lock_guard lock(map_.mutex());
+  io::Trajectory trajectory;
+  for (const auto& record : tracker_->records()) {
+    if (record.reference == nullptr || record.state == TrackingState::kLost) continue;
+    const Rigid3d T_cam_world = record.T_cam_ref * record.reference->ResolvedT_cam_world();
+    trajectory.push_back({record.timestamp, T_cam_world.Inverse()});
+  }
+  return trajectory;
+}
+
+io::Trajectory SlamSystem::KeyFrameTrajectory() const {
+  std::lock_guard lock(map_.mutex());
+  io::Trajectory trajectory;
+  for (KeyFrame* kf : map_.KeyFrames()) {
+    if (!kf->IsBad()) trajectory.push_back({kf->timestamp(), kf->T_world_cam()});
+  }
+  return trajectory;
+}
+
+std::vector<MapPointExport> SlamSystem::MapPoints() const {
+  std::lock_guard lock(map_.mutex());
+  std::vector<MapPointExport> out;
+  for (MapPoint* mp : map_.MapPoints()) out.push_back({mp->position(), mp->color(), mp->NumObservations()});
+  return out;
+}
+
+std::size_t SlamSystem::NumKeyFrames() const {
+  std::lock_guard lock(map_.mutex());
+  return map_.NumKeyFrames();
+}
+
+std::size_t SlamSystem::NumMapPoints() const {
+  std::lock_guard lock(map_.mutex());
+  return map_.NumMapPoints();
+}
+
+}  // namespace dropd::slam

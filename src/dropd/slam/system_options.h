@@ -1,0 +1,29 @@
+#pragma once
+
+// Everything the SLAM back end can be configured with; parsed from the `slam:` block of the YAML
+// config by app/config_loader and documented key by key in docs/configuration.md.
+
+#include "dropd/slam/depth_noise_model.h"
+#include "dropd/slam/local_mapper_options.h"
+#include "dropd/slam/matcher_options.h"
+#include "dropd/slam/tracker_options.h"
+
+namespace dropd::slam {
+
+struct SystemOptions {
+  // false: tracking and local mapping alternate on the caller's thread (deterministic; tests).
+  bool threaded = false;
+  std::size_t keyframe_queue_capacity = 4;  // back-pressure on tracking when mapping lags
+  double pyramid_scale_factor = 1.2;         // must match the keypoint detector's pyramid
+  int pyramid_levels = 8;
+  double grid_cell_px = 16.0;                // bucket size of the keypoint search grid
+
+  TrackerOptions tracking;
+  LocalMapperOptions mapping;
+  MatcherOptions matcher;
+  DepthNoiseOptions depth_noise;
+
+  void Check() const;
+};
+
+}  // namespace dropd::slam

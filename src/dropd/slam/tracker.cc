@@ -1,0 +1,373 @@
+#include "dropd/slam/tracker.h"
+
+#include <algorithm>
+#include <mutex>
+#include <spdlog/spdlog.h>
+
+#include "dropd/core/errors.h"
+#include "dropd/core/stopwatch.h"
+
+namespace dropd::slam {
+
+std::string TrackingStateName(TrackingState state) {
+  switch (state) {
+    case TrackingState::kNotInitialized:
+      return "not_initialized";
+    case TrackingState::kOk:
+      return "ok";
+    case TrackingState::kWeak:
+      return "weak";
+    case TrackingState::kLost:
+      return "lost";
+  }
+  return "lost";
+}
+
+void TrackerOptions::Check() const {
+  if (min_init_points < 3) throw ConfigError("slam.tracking.min_init_points", "must be >= 3");
+  if (!(motion_radius_factor > 0.0)) throw ConfigError("slam.tracking.motion_radius_factor", "must be positive");
+  if (!(local_map_radius_factor > 0.0)) throw ConfigError("slam.tracking.local_map_radius_factor", "must be positive");
+  if (min_inliers_weak < 3) throw ConfigError("slam.tracking.min_inliers_weak", "must be >= 3");
+  if (min_inliers_ok < min_inliers_weak) throw ConfigError("slam.tracking.min_inliers_ok", "must be >= min_inliers_weak");
+  if (max_local_keyframes < 1) throw ConfigError("slam.tracking.max_local_keyframes", "must be >= 1");
+  if (max_frames_between_keyframes < 1) throw ConfigError("slam.tracking.max_frames_between_keyframes", "must be >= 1");
+  if (!(keyframe_tracked_ratio > 0.0 && keyframe_tracked_ratio <= 1.0)) throw ConfigError("slam.tracking.keyframe_tracked_ratio", "must be in (0, 1]");
+  if (!(close_depth > 0.0)) throw ConfigError("slam.tracking.close_depth", "must be positive");
+  if (new_points_min < 0) throw ConfigError("slam.tracking.new_points_min", "must be >= 0");
+  pose.Check();
+  depth_scale.Check();
+}
+
+Tracker::Tracker(const TrackerOptions& options, Map* map, const PinholeCamera& camera,
+                 const ImageBounds& bounds, const ScalePyramid& pyramid,
+                 const MatcherOptions& matcher_options, const DepthNoiseModel& depth_noise,
+                 bool depth_is_sensor)
+    : options_(options),
+      map_(map),
+      camera_(camera),
+      pyramid_(pyramid),
+      depth_noise_(depth_noise),
+      depth_is_sensor_(depth_is_sensor),
+      projection_matcher_(matcher_options, camera, bounds, pyramid),
+      descriptor_matcher_(matcher_options, pyramid),
+      pose_optimizer_(options.pose, camera),
+      depth_scale_(options.depth_scale) {}
+
+TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::size_t frame_index,
+                              Timestamp timestamp, bool mapper_idle) {
+  Stopwatch timer;
+  std::lock_guard lock(map_->mutex());
+  Frame frame(frame_index, timestamp, std::move(features));
+  ApplyDepthScale(frame, depth_scale_.Prediction());
+  TrackingResult result;
+  result.frame_index = frame_index;
+  result.timestamp = timestamp;
+
+  if (state_ == TrackingState::kNotInitialized) {
+    if (Initialize(frame)) {
+      result.method = "init";
+      result.new_keyframe = last_keyframe_;
+      state_ = TrackingState::kOk;
+    }
+  } else {
+    bool ok = false;
+    if (velocity_ && last_frame_.has_pose) {
+      ok = TrackMotionModel(frame);
+      if (ok) result.method = "motion_model";
+    }
+    if (!ok && reference_keyframe_ != nullptr) {
+      ok = TrackReferenceKeyFrame(frame);
+      if (ok) result.method = "reference_keyframe";
+    }
+    if (!ok && relocalizer_) {
+      ok = relocalizer_(frame);
+      if (ok) result.method = "relocalisation";
+    }
+    int inliers = ok ? TrackLocalMap(frame) : 0;
+    if (inliers >= options_.min_inliers_weak) UpdateDepthScale(frame);
+    if (inliers >= options_.min_inliers_ok) {
+      state_ = TrackingState::kOk;
+    } else if (inliers >= options_.min_inliers_weak) {
+      state_ = TrackingState::kWeak;
+    } else {
+      state_ = TrackingState::kLost;
+    }
+    result.inliers = inliers;
+    if (state_ != TrackingState::kLost) {
+      velocity_ = last_frame_.has_pose
+                      ? std::optional<Rigid3d>(frame.T_cam_world * last_frame_.T_cam_world.Inverse())
+                      : std::nullopt;
+      if (NeedNewKeyFrame(frame, inliers, mapper_idle)) result.new_keyframe = CreateKeyFrame(frame);
+    } else {
+      velocity_.reset();
+      frame.has_pose = false;
+    }
+  }
+  result.state = state_;
+  result.matches = frame.NumMatches();
+  result.depth_scale = depth_scale_.Prediction();
+  if (frame.has_pose) result.T_world_cam = frame.T_cam_world.Inverse();
+  Record(frame, state_);
+  last_frame_ = std::move(frame);
+  result.tracking_ms = timer.ElapsedMs();
+  return result;
+}
+
+void Tracker::ApplyDepthScale(Frame& frame, double factor) const {
+  const auto& raw = frame.features->depths;
+  for (std::size_t i = 0; i < frame.size(); ++i) frame.depths[i] = raw[i] * factor;
+}
+
+bool Tracker::Initialize(Frame& frame) {
+  int with_depth = 0;
+  for (double d : frame.depths) with_depth += d > 0.0;
+  if (with_depth < options_.min_init_points) {
+    spdlog::debug("frame {}: {} keypoints with depth, need {} to initialise", frame.id, with_depth,
+                  options_.min_init_points);
+    return false;
+  }
+  frame.T_cam_world = Rigid3d();
+  frame.has_pose = true;
+  KeyFrame* kf = map_->CreateKeyFrame(frame.id, frame.timestamp, frame.features, frame.depths,
+                                      frame.T_cam_world);
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    if (frame.depths[i] <= 0.0) continue;
+    const Vec3d p_world = frame.PointInCamera(static_cast<int>(i), camera_);
+    MapPoint* mp = map_->CreateMapPoint(p_world, kf, frame.features->colors[i]);
+    mp->AddObservation(kf, static_cast<int>(i));
+    kf->AddMapPoint(static_cast<int>(i), mp);
+    mp->ComputeDistinctiveDescriptor();
+    mp->UpdateNormalAndDepth(pyramid_);
+    frame.map_points[i] = mp;
+  }
+  reference_keyframe_ = kf;
+  last_keyframe_ = kf;
+  last_keyframe_frame_ = frame.id;
+  frame.reference_keyframe = kf;
+  local_keyframes_ = {kf};
+  spdlog::info("map initialised at frame {} with {} points", frame.id, map_->NumMapPoints());
+  return true;
+}
+
+bool Tracker::TrackMotionModel(Frame& frame) {
+  frame.T_cam_world = *velocity_ * last_frame_.T_cam_world;
+  frame.ClearMatches();
+  int matches = projection_matcher_.MatchFromLastFrame(frame, last_frame_, options_.motion_radius_factor);
+  if (matches < options_.min_motion_matches) {
+    frame.ClearMatches();
+    matches = projection_matcher_.MatchFromLastFrame(frame, last_frame_, 2.0 * options_.motion_radius_factor);
+  }
+  if (matches < options_.min_motion_matches) return false;
+  return OptimizePose(frame) >= options_.min_motion_inliers;
+}
+
+bool Tracker::TrackReferenceKeyFrame(Frame& frame) {
+  frame.ClearMatches();
+  const int matches = descriptor_matcher_.MatchKeyFrameToFrame(*reference_keyframe_, frame);
+  if (matches < options_.min_reference_matches) return false;
+  frame.T_cam_world = last_frame_.has_pose ? last_frame_.T_cam_world : reference_keyframe_->T_cam_world();
+  return OptimizePose(frame) >= options_.min_reference_inliers;
+}
+
+int Tracker::OptimizePose(Frame& frame) {
+  std::vector<PoseObservation> observations;
+  std::vector<int> indices;
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    MapPoint* mp = frame.map_points[i];
+    if (mp == nullptr) continue;
+    PoseObservation obs;
+    obs.point_world = mp->position();
+    obs.pixel = frame.features->keypoints[i];
+    obs.inv_sigma2_px = pyramid_.inv_sigma2[frame.features->levels[i]];
+    if (frame.depths[i] > 0.0) {
+      obs.depth = frame.depths[i];
+      obs.inv_sigma_depth = depth_noise_.InvSigma(obs.depth, depth_is_sensor_);
+    }
+    observations.push_back(obs);
+    indices.push_back(static_cast<int>(i));
+  }
+  if (observations.size() < 3) return 0;
+  const auto result = pose_optimizer_.Optimize(frame.T_cam_world, observations);
+  if (!result.T_cam_world.IsFinite()) return 0;
+  frame.T_cam_world = result.T_cam_world;
+  frame.has_pose = true;
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    if (result.outliers[k]) frame.map_points[indices[k]] = nullptr;
+    frame.outliers[indices[k]] = false;
+  }
+  return result.num_inliers;
+}
+
+int Tracker::TrackLocalMap(Frame& frame) {
+  UpdateLocalKeyFrames(frame);
+  UpdateLocalPoints(frame);
+  MatchLocalPoints(frame);
+  const int inliers = OptimizePose(frame);
+  for (MapPoint* mp : frame.map_points) {
+    if (mp != nullptr) mp->IncreaseFound();
+  }
+  return inliers;
+}
+
+void Tracker::UpdateLocalKeyFrames(Frame& frame) {
+  std::unordered_map<KeyFrame*, int> counts;
+  for (MapPoint* mp : frame.map_points) {
+    if (mp == nullptr || mp->IsBad()) continue;
+    for (const auto& [kf, idx] : mp->observations()) counts[kf]++;
+  }
+  local_keyframes_.clear();
+  KeyFrame* best = nullptr;
+  int best_count = 0;
+  std::vector<std::pair<KeyFrame*, int>> sorted(counts.begin(), counts.end());
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) {
+    return a.second != b.second ? a.second > b.second : a.first->id() < b.first->id();
+  });
+  std::unordered_map<KeyFrame*, bool> in_local;
+  for (const auto& [kf, count] : sorted) {
+    if (kf->IsBad()) continue;
+    if (count > best_count) {
+      best_count = count;
+      best = kf;
+    }
+    local_keyframes_.push_back(kf);
+    in_local[kf] = true;
+  }
+  const std::size_t direct = local_keyframes_.size();
+  const auto try_add = [&](KeyFrame* kf) {
+    if (kf == nullptr || kf->IsBad() || in_local.count(kf)) return;
+    if (static_cast<int>(local_keyframes_.size()) >= options_.max_local_keyframes) return;
+    local_keyframes_.push_back(kf);
+    in_local[kf] = true;
+  };
+  for (std::size_t k = 0; k < direct; ++k) {
+    KeyFrame* kf = local_keyframes_[k];
+    for (KeyFrame* neighbor : kf->BestCovisibles(options_.local_keyframe_neighbors)) try_add(neighbor);
+    for (KeyFrame* child : kf->children()) try_add(child);
+    try_add(kf->parent());
+  }
+  if (best != nullptr) {
+    reference_keyframe_ = best;
+    frame.reference_keyframe = best;
+  }
+}
+
+void Tracker::UpdateLocalPoints(const Frame& frame) {
+  local_points_.clear();
+  for (KeyFrame* kf : local_keyframes_) {
+    for (MapPoint* mp : kf->map_points()) {
+      if (mp == nullptr || mp->IsBad() || mp->last_frame_projected == frame.id) continue;
+      mp->last_frame_projected = frame.id;
+      local_points_.push_back(mp);
+    }
+  }
+}
+
+int Tracker::MatchLocalPoints(Frame& frame) {
+  for (MapPoint* mp : frame.map_points) {
+    if (mp == nullptr) continue;
+    mp->IncreaseVisible();
+    mp->last_frame_seen = frame.id;
+  }
+  const Vec3d center = frame.camera_center();
+  std::vector<ProjectionCandidate> candidates;
+  for (MapPoint* mp : local_points_) {
+    if (mp->last_frame_seen == frame.id || mp->IsBad()) continue;
+    auto c = projection_matcher_.Project(mp, frame.T_cam_world, center, options_.local_map_min_view_cos);
+    if (!c) continue;
+    mp->IncreaseVisible();
+    candidates.push_back(*c);
+  }
+  return projection_matcher_.MatchCandidates(frame, candidates, options_.local_map_radius_factor);
+}
+
+void Tracker::UpdateDepthScale(Frame& frame) {
+  if (options_.depth_scale.mode != DepthScaleMode::kMapConsistent) return;
+  std::vector<double> map_depths;
+  std::vector<double> raw_depths;
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    MapPoint* mp = frame.map_points[i];
+    const double raw = frame.features->depths[i];
+    if (mp == nullptr || raw <= 0.0) continue;
+    map_depths.push_back((frame.T_cam_world * mp->position()).z());
+    raw_depths.push_back(raw);
+  }
+  if (auto factor = depth_scale_.Update(map_depths, raw_depths)) {
+    ApplyDepthScale(frame, *factor);
+    // The pose was estimated with the predicted factor; refine it with the corrected depths.
+    OptimizePose(frame);
+  }
+}
+
+bool Tracker::NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle) const {
+  const std::size_t since_last = frame.id - last_keyframe_frame_;
+  const int min_obs = map_->NumKeyFrames() <= 2 ? 2 : 3;
+  const int ref_tracked = reference_keyframe_ ? reference_keyframe_->NumTrackedMapPoints(min_obs) : 0;
+  int close_tracked = 0;
+  int close_untracked = 0;
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    const double d = frame.depths[i];
+    if (d <= 0.0 || d > options_.close_depth) continue;
+    if (frame.map_points[i] != nullptr) {
+      ++close_tracked;
+    } else {
+      ++close_untracked;
+    }
+  }
+  const bool need_close = close_tracked < options_.close_tracked_min &&
+                          close_untracked > options_.close_untracked_min;
+  const bool timeout = since_last >= static_cast<std::size_t>(options_.max_frames_between_keyframes);
+  const bool idle_ok = since_last >= static_cast<std::size_t>(options_.min_frames_between_keyframes) && mapper_idle;
+  const bool weak = inliers < 0.25 * ref_tracked || need_close;
+  const bool informative = (inliers < options_.keyframe_tracked_ratio * ref_tracked || need_close) &&
+                           inliers > options_.keyframe_min_inliers;
+  return (timeout || idle_ok || weak) && informative;
+}
+
+KeyFrame* Tracker::CreateKeyFrame(Frame& frame) {
+  KeyFrame* kf = map_->CreateKeyFrame(frame.id, frame.timestamp, frame.features, frame.depths,
+                                      frame.T_cam_world);
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    if (frame.map_points[i] != nullptr) kf->AddMapPoint(static_cast<int>(i), frame.map_points[i]);
+  }
+  // New points from depth: all close ones, and at least the N nearest.
+  std::vector<std::pair<double, int>> by_depth;
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    if (frame.depths[i] > 0.0) by_depth.emplace_back(frame.depths[i], static_cast<int>(i));
+  }
+  std::sort(by_depth.begin(), by_depth.end());
+  const Rigid3d T_world_cam = frame.T_cam_world.Inverse();
+  int considered = 0;
+  for (const auto& [depth, i] : by_depth) {
+    if (depth > options_.close_depth && considered >= options_.new_points_min) break;
+    if (options_.new_points_max_depth > 0.0 && depth > options_.new_points_max_depth) break;
+    ++considered;
+    if (frame.map_points[i] != nullptr) continue;
+    MapPoint* mp = map_->CreateMapPoint(T_world_cam * frame.PointInCamera(i, camera_), kf,
+                                        frame.features->colors[i]);
+    mp->AddObservation(kf, i);
+    kf->AddMapPoint(i, mp);
+    mp->ComputeDistinctiveDescriptor();
+    mp->UpdateNormalAndDepth(pyramid_);
+    frame.map_points[i] = mp;
+  }
+  reference_keyframe_ = kf;
+  last_keyframe_ = kf;
+  last_keyframe_frame_ = frame.id;
+  frame.reference_keyframe = kf;
+  return kf;
+}
+
+void Tracker::Record(const Frame& frame, TrackingState state) {
+  TrajectoryRecord record;
+  record.timestamp = frame.timestamp;
+  record.frame_index = frame.id;
+  record.state = state;
+  KeyFrame* ref = frame.reference_keyframe ? frame.reference_keyframe : reference_keyframe_;
+  if (frame.has_pose && ref != nullptr) {
+    record.reference = ref;
+    record.T_cam_ref = frame.T_cam_world * ref->T_world_cam();
+  }
+  records_.push_back(record);
+}
+
+}  // namespace dropd::slam

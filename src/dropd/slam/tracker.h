@@ -1,0 +1,96 @@
+#pragma once
+
+// Frame-to-map tracking. A new frame is matched against the last frame under the constant-velocity
+// prediction, else against the reference keyframe by descriptors, else (when a relocaliser is
+// installed) relocalised; the pose is then refined against the local map (keyframes covisible with
+// the matched points). Each stage ends in robust motion-only optimisation with depth residuals.
+// The tracker decides when a frame becomes a keyframe and creates its new map points from depth;
+// the System hands that keyframe to local mapping.
+//
+// Track() takes Map::mutex() for its whole duration: per-frame work is a few milliseconds.
+
+#include <functional>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include "dropd/slam/depth_noise_model.h"
+#include "dropd/slam/depth_scale_estimator.h"
+#include "dropd/slam/descriptor_matcher.h"
+#include "dropd/slam/frame.h"
+#include "dropd/slam/map.h"
+#include "dropd/slam/pose_optimizer.h"
+#include "dropd/slam/projection_matcher.h"
+#include "dropd/slam/tracker_options.h"
+#include "dropd/slam/tracking_state.h"
+
+namespace dropd::slam {
+
+// Pose of every frame relative to its reference keyframe, so the trajectory follows later map
+// corrections (bundle adjustment, loop closure).
+struct TrajectoryRecord {
+  Timestamp timestamp = 0.0;
+  std::size_t frame_index = 0;
+  KeyFrame* reference = nullptr;
+  Rigid3d T_cam_ref;
+  TrackingState state = TrackingState::kLost;
+};
+
+class Tracker {
+ public:
+  Tracker(const TrackerOptions& options, Map* map, const PinholeCamera& camera,
+          const ImageBounds& bounds, const ScalePyramid& pyramid,
+          const MatcherOptions& matcher_options, const DepthNoiseModel& depth_noise,
+          bool depth_is_sensor);
+
+  // `mapper_idle` tells whether local mapping could take a keyframe right now.
+  TrackingResult Track(std::shared_ptr<const FeatureSet> features, std::size_t frame_index,
+                       Timestamp timestamp, bool mapper_idle);
+
+  // Optional recovery stage used when both tracking strategies fail (loop-closing module).
+  using Relocalizer = std::function<bool(Frame& frame)>;
+  void SetRelocalizer(Relocalizer relocalizer) { relocalizer_ = std::move(relocalizer); }
+
+  TrackingState state() const { return state_; }
+  const std::vector<TrajectoryRecord>& records() const { return records_; }
+  const Frame& last_frame() const { return last_frame_; }
+
+ private:
+  bool Initialize(Frame& frame);
+  bool TrackMotionModel(Frame& frame);
+  bool TrackReferenceKeyFrame(Frame& frame);
+  int TrackLocalMap(Frame& frame);
+  void UpdateLocalKeyFrames(Frame& frame);
+  void UpdateLocalPoints(const Frame& frame);
+  int MatchLocalPoints(Frame& frame);
+  int OptimizePose(Frame& frame);
+  void UpdateDepthScale(Frame& frame);
+  void ApplyDepthScale(Frame& frame, double factor) const;
+  bool NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle) const;
+  KeyFrame* CreateKeyFrame(Frame& frame);
+  void Record(const Frame& frame, TrackingState state);
+
+  TrackerOptions options_;
+  Map* map_;
+  PinholeCamera camera_;
+  ScalePyramid pyramid_;
+  DepthNoiseModel depth_noise_;
+  bool depth_is_sensor_;
+  ProjectionMatcher projection_matcher_;
+  DescriptorMatcher descriptor_matcher_;
+  PoseOptimizer pose_optimizer_;
+  DepthScaleEstimator depth_scale_;
+  Relocalizer relocalizer_;
+
+  TrackingState state_ = TrackingState::kNotInitialized;
+  Frame last_frame_;
+  std::optional<Rigid3d> velocity_;  // T_cur_last: last camera -> current camera
+  KeyFrame* reference_keyframe_ = nullptr;
+  KeyFrame* last_keyframe_ = nullptr;
+  std::size_t last_keyframe_frame_ = 0;
+  std::vector<KeyFrame*> local_keyframes_;
+  std::vector<MapPoint*> local_points_;
+  std::vector<TrajectoryRecord> records_;
+};
+
+}  // namespace dropd::slam

@@ -1,0 +1,40 @@
+#pragma once
+
+// Options of the tracking thread: initialisation, the three tracking strategies, the tracking
+// quality thresholds and the keyframe policy (RGB-D flavour of ORB-SLAM's rules).
+
+#include "dropd/slam/depth_scale_estimator.h"
+#include "dropd/slam/pose_optimizer.h"
+
+namespace dropd::slam {
+
+struct TrackerOptions {
+  int min_init_points = 50;             // keypoints with valid depth to start a map
+  double motion_radius_factor = 2.0;    // x matcher.projection_radius_px for last-frame search
+  int min_motion_matches = 20;          // retry with a doubled radius below this
+  int min_motion_inliers = 10;          // below: fall back to reference-keyframe tracking
+  int min_reference_matches = 15;
+  int min_reference_inliers = 10;
+  double local_map_radius_factor = 3.0;  // x matcher.local_map_radius_px (RGB-D value)
+  int max_local_keyframes = 80;
+  int local_keyframe_neighbors = 10;
+  double local_map_min_view_cos = 0.5;  // reject views more than 60 deg off the mean direction
+  int min_inliers_ok = 30;              // local-map inliers for state OK
+  int min_inliers_weak = 15;            // ... for state WEAK; fewer = LOST
+  // Keyframe policy.
+  int max_frames_between_keyframes = 30;  // = camera fps: at least one keyframe per second
+  int min_frames_between_keyframes = 0;
+  double keyframe_tracked_ratio = 0.75;   // insert when tracking fewer than this share of ref points
+  double close_depth = 3.0;               // m; "close" points are well constrained by depth
+  int close_tracked_min = 100;            // insert if fewer close points tracked ...
+  int close_untracked_min = 70;           // ... and this many close points could be added
+  int keyframe_min_inliers = 15;          // never insert on a weaker frame
+  int new_points_min = 100;               // points created per keyframe: at least the N nearest
+  double new_points_max_depth = 0.0;      // m; 0 = no limit beyond the N nearest + all close ones
+  PoseOptimizerOptions pose;
+  DepthScaleOptions depth_scale;
+
+  void Check() const;
+};
+
+}  // namespace dropd::slam

@@ -1,0 +1,34 @@
+#pragma once
+
+// What the tracker reports for each frame. kWeak means a pose was estimated but with few inliers;
+// callers may trust it less (reports colour it differently), the map is still updated.
+
+#include <optional>
+#include <string>
+
+#include "dropd/core/rigid3d.h"
+
+namespace dropd::slam {
+
+enum class TrackingState { kNotInitialized, kOk, kWeak, kLost };
+
+std::string TrackingStateName(TrackingState state);
+
+class KeyFrame;
+
+struct TrackingResult {
+  std::size_t frame_index = 0;
+  Timestamp timestamp = 0.0;
+  TrackingState state = TrackingState::kNotInitialized;
+  std::optional<Rigid3d> T_world_cam;
+  int matches = 0;
+  int inliers = 0;
+  double depth_scale = 1.0;     // factor applied to this frame's depths
+  std::string method;           // "init", "motion_model", "reference_keyframe", "relocalisation"
+  KeyFrame* new_keyframe = nullptr;
+  double tracking_ms = 0.0;
+
+  bool tracked() const { return state == TrackingState::kOk || state == TrackingState::kWeak; }
+};
+
+}  // namespace dropd::slam

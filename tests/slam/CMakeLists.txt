@@ -1,0 +1,12 @@
+dropd_add_test_suite(dropd_slam_tests
+  SOURCES
+    ba_residuals_test.cc
+    depth_scale_estimator_test.cc
+    local_bundle_adjuster_test.cc
+    map_test.cc
+    pose_optimizer_test.cc
+    slam_system_test.cc
+    synthetic_features.cc
+    triangulation_test.cc
+  LIBS
+    dropd::slam)

@@ -1,0 +1,119 @@
+#include <gtest/gtest.h>
+
+#include "dropd/slam/slam_system.h"
+#include "synthetic_features.h"
+
+namespace dropd::slam {
+namespace {
+
+using testing::SyntheticWorld;
+using testing::SyntheticWorldOptions;
+
+struct RunResult {
+  io::Trajectory estimate;
+  io::Trajectory truth;
+  int lost = 0;
+  std::size_t keyframes = 0;
+};
+
+RunResult RunSynthetic(const SyntheticWorldOptions& world_options, SystemOptions options,
+                       int frames, const std::vector<int>& broken_frames = {}) {
+  SyntheticWorld world(world_options);
+  const io::Trajectory truth = SyntheticWorld::MakeTrajectory(frames, 30.0, 0.8, 0.3);
+  SlamSystem system(options, world.camera(), true);
+  RunResult run;
+  for (int i = 0; i < frames; ++i) {
+    frontend::FeatureFrame frame = world.Observe(i, truth[i]);
+    if (std::find(broken_frames.begin(), broken_frames.end(), i) != broken_frames.end()) {
+      frame = frontend::FeatureFrame{};
+      frame.index = i;
+      frame.timestamp = truth[i].timestamp;
+      frame.error = "image failed to decode";
+    }
+    const auto result = system.Track(frame);
+    run.lost += result.state == TrackingState::kLost;
+  }
+  system.Finish();
+  run.estimate = system.CameraTrajectory();
+  run.truth = truth;
+  run.keyframes = system.NumKeyFrames();
+  return run;
+}
+
+// RMS position error (ATE without alignment) after expressing the truth in the first camera's
+// frame, which is the map origin.
+double RmsError(const RunResult& run) {
+  const Rigid3d T_cam0_world = run.truth.front().T_world_cam.Inverse();
+  double sum_sq = 0.0;
+  int n = 0;
+  for (const auto& est : run.estimate) {
+    for (const auto& gt : run.truth) {
+      if (std::abs(gt.timestamp - est.timestamp) > 1e-9) continue;
+      const Vec3d expected = (T_cam0_world * gt.T_world_cam).translation();
+      sum_sq += (est.T_world_cam.translation() - expected).squaredNorm();
+      ++n;
+    }
+  }
+  return n > 0 ? std::sqrt(sum_sq / n) : 1e9;
+}
+
+double PathLength(const io::Trajectory& t) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) length += t[i].T_world_cam.DistanceTo(t[i - 1].T_world_cam);
+  return length;
+}
+
+TEST(SlamSystemTest, TracksSyntheticSequenceWithSensorDepthAccurately) {
+  SyntheticWorldOptions world;
+  world.depth_noise_rel = 0.005;
+  const RunResult run = RunSynthetic(world, SystemOptions{}, 150);
+  EXPECT_EQ(run.lost, 0);
+  EXPECT_EQ(run.estimate.size(), 150u);
+  EXPECT_GT(run.keyframes, 3u);
+  const double length = PathLength(run.truth);
+  EXPECT_LT(RmsError(run), 0.01 * length) << "path length " << length;
+}
+
+TEST(SlamSystemTest, SequentialModeIsDeterministic) {
+  SyntheticWorldOptions world;
+  world.depth_noise_rel = 0.01;
+  world.outlier_fraction = 0.1;
+  const RunResult a = RunSynthetic(world, SystemOptions{}, 60);
+  const RunResult b = RunSynthetic(world, SystemOptions{}, 60);
+  ASSERT_EQ(a.estimate.size(), b.estimate.size());
+  for (std::size_t i = 0; i < a.estimate.size(); ++i) {
+    EXPECT_EQ(a.estimate[i].timestamp, b.estimate[i].timestamp);
+    EXPECT_EQ(a.estimate[i].T_world_cam.translation(), b.estimate[i].T_world_cam.translation());
+    EXPECT_EQ(a.estimate[i].T_world_cam.rotation().coeffs(), b.estimate[i].T_world_cam.rotation().coeffs());
+  }
+}
+
+TEST(SlamSystemTest, ThreadedModeTracksAsWell) {
+  SyntheticWorldOptions world;
+  world.depth_noise_rel = 0.005;
+  SystemOptions options;
+  options.threaded = true;
+  const RunResult run = RunSynthetic(world, options, 120);
+  EXPECT_EQ(run.lost, 0);
+  EXPECT_LT(RmsError(run), 0.01 * PathLength(run.truth));
+}
+
+TEST(SlamSystemTest, UndecodableFramesAreLostAndTrackingContinues) {
+  SyntheticWorldOptions world;
+  const RunResult run = RunSynthetic(world, SystemOptions{}, 60, {20, 21, 22});
+  EXPECT_EQ(run.lost, 3);
+  EXPECT_EQ(run.estimate.size(), 57u);
+  EXPECT_LT(RmsError(run), 0.01 * PathLength(run.truth));
+}
+
+TEST(SlamSystemTest, OutlierKeypointsDoNotBreakTracking) {
+  SyntheticWorldOptions world;
+  world.outlier_fraction = 0.3;
+  world.depth_noise_rel = 0.01;
+  const RunResult run = RunSynthetic(world, SystemOptions{}, 90);
+  EXPECT_EQ(run.lost, 0);
+  EXPECT_LT(RmsError(run), 0.01 * PathLength(run.truth));
+}
+
+}  // namespace
+}  // namespace dropd::slam

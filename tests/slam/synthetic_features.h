@@ -1,0 +1,51 @@
+#pragma once
+
+// A light synthetic world for back-end tests: random landmarks on the walls of a room, each with a
+// random 256-bit descriptor, observed by a moving pinhole camera with pixel and depth noise. It
+// produces the front end's FeatureFrames directly, so tracking and mapping are tested without
+// images or networks, against exactly known poses.
+
+#include <random>
+#include <vector>
+
+#include "dropd/core/pinhole_camera.h"
+#include "dropd/core/rigid3d.h"
+#include "dropd/frontend/feature_frame.h"
+#include "dropd/io/trajectory.h"
+
+namespace dropd::testing {
+
+struct SyntheticWorldOptions {
+  int num_points = 20000;
+  double room_half_size = 3.0;   // walls at x,y = +-half, floor/ceiling at z = +-height/2
+  double room_height = 3.0;
+  double pixel_noise = 0.5;      // px std
+  double depth_noise_rel = 0.0;  // relative depth noise std
+  int descriptor_bit_flips = 8;  // per observation
+  int max_features = 1000;
+  double outlier_fraction = 0.0;  // keypoints with random descriptors at random places
+  uint32_t seed = 42;
+};
+
+class SyntheticWorld {
+ public:
+  explicit SyntheticWorld(const SyntheticWorldOptions& options);
+
+  const PinholeCamera& camera() const { return camera_; }
+  const std::vector<Vec3d>& points() const { return points_; }
+
+  // A smooth trajectory inside the room: the camera moves on a small ellipse and yaws slowly.
+  static io::Trajectory MakeTrajectory(int frames, double fps, double radius, double yaw_rate);
+
+  frontend::FeatureFrame Observe(std::size_t index, const io::StampedPose& pose);
+
+ private:
+  SyntheticWorldOptions options_;
+  PinholeCamera camera_;
+  std::vector<Vec3d> points_;
+  std::vector<std::array<uint8_t, 32>> descriptors_;
+  std::vector<float> angles_;
+  std::mt19937 rng_;
+};
+
+}  // namespace dropd::testing
