@@ -1,6 +1,21 @@
 dropd_add_layer(io
   SOURCES
-    placeholder.cc
+    association.cc
+    atomic_file_writer.cc
+    calibration_yaml.cc
+    camera_config.cc
+    depth_image.cc
+    image_folder_reader.cc
+    instance_mask_io.cc
+    kitti_trajectory_io.cc
+    orbslam_settings.cc
+    sequence_factory.cc
+    text_fields.cc
+    timestamped_list.cc
+    tum_rgbd_reader.cc
+    tum_trajectory_io.cc
+    video_reader.cc
+    yaml_location.cc
   DEPS
     dropd::core
     opencv_imgcodecs

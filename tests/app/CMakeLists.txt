@@ -1,0 +1,9 @@
+# CLI tests run the built `dropd` binary (DROPD_BINARY_DIR/bin/dropd) and check exit codes and
+# output; the io/eval libraries are linked only to write their input files.
+dropd_add_test_suite(dropd_app_tests
+  SOURCES
+    eval_command_test.cc
+  LIBS
+    dropd::eval
+    nlohmann_json::nlohmann_json)
+add_dependencies(dropd_app_tests dropd)
