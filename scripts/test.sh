@@ -6,5 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install_deps.sh
 ./scripts/build.sh
+# Keep the place-recognition vocabulary that tests build out of the user's ~/.cache.
+export DROPD_CACHE="${DROPD_CACHE:-$PWD/build/cache}"
 cd build
 ctest --output-on-failure --parallel "$(nproc)" --timeout 900 "$@"

@@ -54,8 +54,8 @@ TEST(DepthMetricsTest, SequenceSummaryAndScaleCv) {
   EXPECT_NEAR(s.abs_rel_cv, std::sqrt(2.0 / 3.0), 1e-6);
   // Scales {1, 1.5, 3}: mu = 11/6, sigma = sqrt(((5/6)^2 + (1/3)^2 + (7/6)^2) / 3).
   const double mu = 11.0 / 6.0;
-  const double sigma = std::sqrt((std::pow(5.0 / 6.0, 2) + std::pow(1.0 / 3.0, 2) +
-                                  std::pow(7.0 / 6.0, 2)) / 3.0);
+  const double sigma =
+      std::sqrt((std::pow(5.0 / 6.0, 2) + std::pow(1.0 / 3.0, 2) + std::pow(7.0 / 6.0, 2)) / 3.0);
   EXPECT_NEAR(s.scale_cv, sigma / mu, 1e-6);
   EXPECT_NEAR(s.median_scale, 1.5, 1e-6);
   EXPECT_EQ(acc.frames().size(), 4u);

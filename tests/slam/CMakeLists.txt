@@ -1,12 +1,18 @@
 dropd_add_test_suite(dropd_slam_tests
   SOURCES
     ba_residuals_test.cc
+    binary_io_test.cc
     depth_scale_estimator_test.cc
+    keyframe_database_test.cc
     local_bundle_adjuster_test.cc
+    loop_closer_test.cc
+    map_serializer_test.cc
     map_test.cc
     pose_optimizer_test.cc
     slam_system_test.cc
     synthetic_features.cc
     triangulation_test.cc
+    vocabulary_cache_test.cc
+    vocabulary_test.cc
   LIBS
     dropd::slam)

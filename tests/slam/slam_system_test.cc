@@ -20,7 +20,7 @@ RunResult RunSynthetic(const SyntheticWorldOptions& world_options, SystemOptions
                        int frames, const std::vector<int>& broken_frames = {}) {
   SyntheticWorld world(world_options);
   const io::Trajectory truth = SyntheticWorld::MakeTrajectory(frames, 30.0, 0.8, 0.3);
-  SlamSystem system(options, world.camera(), true);
+  SlamSystem system(options, world.camera(), true, testing::SyntheticVocabulary());
   RunResult run;
   for (int i = 0; i < frames; ++i) {
     frontend::FeatureFrame frame = world.Observe(i, truth[i]);

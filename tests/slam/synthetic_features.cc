@@ -31,6 +31,38 @@ SyntheticWorld::SyntheticWorld(const SyntheticWorldOptions& options)
     descriptors_.push_back(d);
     angles_.push_back(angle(rng_));
   }
+  if (options.twin_descriptors) {
+    const std::size_t half = points_.size() / 2;
+    for (std::size_t i = half; i < 2 * half; ++i) {
+      descriptors_[i] = descriptors_[i - half];
+      angles_[i] = angles_[i - half];
+    }
+  }
+}
+
+io::Trajectory SyntheticWorld::MakeTurn(int frames, double fps, double total_yaw, double radius) {
+  io::Trajectory trajectory;
+  const Mat3d look = (Mat3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished();
+  for (int i = 0; i < frames; ++i) {
+    const double s = static_cast<double>(i) / (frames - 1);
+    const Vec3d position(radius * (std::cos(2 * M_PI * s) - 1.0), radius * std::sin(2 * M_PI * s), 0.0);
+    trajectory.push_back({1000.0 + i / fps, Rigid3d(so3::Exp(Vec3d(0, 0, total_yaw * s)) * look, position)});
+  }
+  return trajectory;
+}
+
+io::Trajectory SyntheticWorld::MakeOutAndBack(int frames, double fps, double distance,
+                                              double yaw_amplitude) {
+  io::Trajectory trajectory;
+  const Mat3d look = (Mat3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished();
+  for (int i = 0; i < frames; ++i) {
+    const double phase = 2.0 * M_PI * i / (frames - 1);  // 0 .. 2 pi: out and back
+    const double s = 0.5 * (1.0 - std::cos(phase));       // 0 -> 1 -> 0, smooth at both ends
+    const Vec3d position(-0.5 * distance + distance * s, 0.3 * std::sin(phase), 0.05 * std::sin(2 * phase));
+    const Mat3d yaw = so3::Exp(Vec3d(0, 0, yaw_amplitude * std::sin(phase)));
+    trajectory.push_back({1000.0 + i / fps, Rigid3d(yaw * look, position)});
+  }
+  return trajectory;
 }
 
 io::Trajectory SyntheticWorld::MakeTrajectory(int frames, double fps, double radius,
@@ -106,6 +138,24 @@ frontend::FeatureFrame SyntheticWorld::Observe(std::size_t index, const io::Stam
   }
   frame.num_detected = static_cast<int>(rows.size());
   return frame;
+}
+
+std::shared_ptr<const slam::Vocabulary> SyntheticVocabulary() {
+  static const std::shared_ptr<const slam::Vocabulary> vocabulary = [] {
+    SyntheticWorldOptions options;
+    options.seed = 1234;  // other landmarks than the tests' worlds: a generic vocabulary
+    SyntheticWorld world(options);
+    const io::Trajectory trajectory = SyntheticWorld::MakeTrajectory(300, 30.0, 0.8, 0.6);
+    std::vector<std::vector<slam::Descriptor>> documents;
+    for (std::size_t i = 0; i < trajectory.size(); i += 15) {
+      documents.push_back(slam::DescriptorsFromMat(world.Observe(i, trajectory[i]).descriptors));
+    }
+    slam::VocabularyOptions vocabulary_options;
+    vocabulary_options.branching = 10;
+    vocabulary_options.levels = 3;
+    return std::make_shared<const slam::Vocabulary>(slam::Vocabulary::Train(documents, vocabulary_options));
+  }();
+  return vocabulary;
 }
 
 }  // namespace dropd::testing

@@ -12,6 +12,7 @@
 #include "dropd/core/rigid3d.h"
 #include "dropd/frontend/feature_frame.h"
 #include "dropd/io/trajectory.h"
+#include "dropd/slam/vocabulary.h"
 
 namespace dropd::testing {
 
@@ -24,6 +25,9 @@ struct SyntheticWorldOptions {
   int descriptor_bit_flips = 8;  // per observation
   int max_features = 1000;
   double outlier_fraction = 0.0;  // keypoints with random descriptors at random places
+  // The second half of the landmarks repeats the descriptors of the first half at unrelated
+  // places: appearance alone then suggests false loops everywhere.
+  bool twin_descriptors = false;
   uint32_t seed = 42;
 };
 
@@ -36,6 +40,13 @@ class SyntheticWorld {
 
   // A smooth trajectory inside the room: the camera moves on a small ellipse and yaws slowly.
   static io::Trajectory MakeTrajectory(int frames, double fps, double radius, double yaw_rate);
+  // Out and back: the camera moves `distance` along the room's x axis and returns to its start,
+  // yawing by up to +-yaw_amplitude, so the last frames revisit the first ones' view.
+  static io::Trajectory MakeOutAndBack(int frames, double fps, double distance, double yaw_amplitude);
+  // The camera yaws by `total_yaw` while moving once around a circle of `radius`: with a total yaw
+  // above 2 pi the last frames see what the first ones saw, after views of every other wall (a
+  // loop); with pi they end up facing the opposite wall.
+  static io::Trajectory MakeTurn(int frames, double fps, double total_yaw, double radius);
 
   frontend::FeatureFrame Observe(std::size_t index, const io::StampedPose& pose);
 
@@ -47,5 +58,9 @@ class SyntheticWorld {
   std::vector<float> angles_;
   std::mt19937 rng_;
 };
+
+// A small vocabulary (k = 10, L = 3) trained on frames of the default synthetic world, built once
+// per test process, so back-end tests get place recognition without the default vocabulary.
+std::shared_ptr<const slam::Vocabulary> SyntheticVocabulary();
 
 }  // namespace dropd::testing

@@ -1,5 +1,34 @@
-add_executable(dropd
-  main.cc
-  eval_command.cc)
-target_link_libraries(dropd PRIVATE dropd::core CLI11::CLI11 dropd_compile_options)
+# The application layer: configuration loading, pipeline assembly, run sessions and reports, and
+# one <name>_command.cc per `dropd` subcommand. Everything but main.cc is a library so tests can
+# drive the same code the CLI runs.
+dropd_add_layer(app
+  SOURCES
+    depth_eval_command.cc
+    eval_command.cc
+    inspect_command.cc
+    interrupt_handler.cc
+    perception_config.cc
+    pipeline.cc
+    progress_bar.cc
+    run_command.cc
+    run_config.cc
+    run_options.cc
+    run_outputs.cc
+    run_session.cc
+    sim_command.cc
+    slam_config.cc
+    vocab_command.cc
+  DEPS
+    dropd::eval
+    dropd::sim
+    dropd::slam
+    dropd::frontend
+    dropd::perception
+    dropd::io
+    dropd::core
+    nlohmann_json::nlohmann_json
+    CLI11::CLI11)
+
+add_executable(dropd main.cc)
+target_link_libraries(dropd PRIVATE dropd::app dropd_compile_options)
 set_target_properties(dropd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -13,5 +13,10 @@ namespace dropd::app {
 using CommandRunner = std::function<int()>;
 
 void AddEvalCommand(CLI::App& app, CommandRunner* runner);
+void AddDepthEvalCommand(CLI::App& app, CommandRunner* runner);
+void AddSimCommand(CLI::App& app, CommandRunner* runner);
+void AddRunCommand(CLI::App& app, CommandRunner* runner);
+void AddInspectCommand(CLI::App& app, CommandRunner* runner);
+void AddVocabCommand(CLI::App& app, CommandRunner* runner);
 
 }  // namespace dropd::app

@@ -18,6 +18,7 @@ constexpr int kExitBadInput = 2;
 int main(int argc, char** argv) {
   CLI::App app{"DropD-SLAM: real-time monocular SLAM with RGB-D accuracy, no depth sensor needed"};
   app.require_subcommand(1);
+  app.fallthrough();  // -v / -q also work after the subcommand
   bool verbose = false;
   bool quiet = false;
   app.add_flag("-v,--verbose", verbose, "Debug-level logging");
@@ -25,7 +26,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "dropd 0.1.0");
 
   dropd::app::CommandRunner runner;
+  dropd::app::AddRunCommand(app, &runner);
   dropd::app::AddEvalCommand(app, &runner);
+  dropd::app::AddDepthEvalCommand(app, &runner);
+  dropd::app::AddSimCommand(app, &runner);
+  dropd::app::AddInspectCommand(app, &runner);
+  dropd::app::AddVocabCommand(app, &runner);
 
   try {
     app.parse(argc, argv);

@@ -1,1 +1,8 @@
-# Layer 'frontend': sources are added as the layer is built.
+# Layer 'frontend': per-frame fusion of depth, keypoints and masks into static metric features.
+dropd_add_layer(frontend
+  SOURCES
+    depth_sampler.cc
+    feature_visualization.cc
+    frontend.cc
+  DEPS
+    dropd::perception)

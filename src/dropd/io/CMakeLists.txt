@@ -9,6 +9,7 @@ dropd_add_layer(io
     instance_mask_io.cc
     kitti_trajectory_io.cc
     orbslam_settings.cc
+    ply_writer.cc
     sequence_factory.cc
     text_fields.cc
     timestamped_list.cc

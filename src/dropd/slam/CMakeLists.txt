@@ -2,28 +2,51 @@ dropd_add_layer(slam
   SOURCES
     depth_noise_model.cc
     depth_scale_estimator.cc
+    binary_io.cc
+    checksummed_file.cc
+    crc32.cc
     descriptor.cc
     descriptor_matcher.cc
+    essential_graph_optimizer.cc
     feature_grid.cc
     feature_set.cc
     frame.cc
+    global_bundle_adjuster.cc
     image_bounds.cc
     keyframe.cc
+    keyframe_database.cc
+    ba_problem.cc
+    ba_residuals.cc
     local_bundle_adjuster.cc
     local_mapper.cc
+    loop_closer.cc
     map.cc
+    map_correction.cc
+    map_loader.cc
     map_point.cc
+    map_serializer.cc
     matcher_options.cc
+    nearest_descriptor.cc
+    place_verifier.cc
     pose_optimizer.cc
     projection_matcher.cc
+    relocalizer.cc
     rotation_histogram.cc
     scale_pyramid.cc
     slam_system.cc
     tracker.cc
     triangulation.cc
+    texture_generator.cc
+    vocabulary.cc
+    vocabulary_builder.cc
+    vocabulary_cache.cc
+    vocabulary_trainer.cc
   DEPS
     dropd::io
-    Ceres::ceres)
+    Ceres::ceres
+    opencv_calib3d
+    opencv_features2d
+    opencv_imgproc)
 if(TARGET dropd_frontend)
   target_link_libraries(dropd_slam PUBLIC dropd::frontend)
 endif()

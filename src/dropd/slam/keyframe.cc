@@ -39,6 +39,12 @@ Rigid3d KeyFrame::ResolvedT_cam_world() const {
   return T_cam_kf * kf->T_cam_world_;
 }
 
+int KeyFrame::ResolvedComponent() const {
+  const KeyFrame* kf = this;
+  while (kf->bad_ && kf->parent_ != nullptr) kf = kf->parent_;
+  return kf->component_;
+}
+
 void KeyFrame::EraseMapPoint(const MapPoint* point) {
   for (auto& mp : map_points_) {
     if (mp == point) mp = nullptr;

@@ -78,7 +78,13 @@ class KeyFrame {
   void SetNotErase(bool not_erase) { not_erase_ = not_erase; }
   // The first keyframe of a map anchors its gauge and is never culled.
   void MarkOrigin() { origin_ = true; }
+  void UnmarkOrigin() { origin_ = false; }  // after its map was merged into another
   bool is_origin() const { return origin_; }
+  // Connected component ("sub-map"): a new one starts when tracking is lost for good; loop
+  // closing merges components. Culled keyframes report their parent's component.
+  int component() const { return component_; }
+  void SetComponent(int component) { component_ = component; }
+  int ResolvedComponent() const;
 
   // Indices of keypoints within `radius` px of (x, y), optionally restricted to pyramid levels.
   std::vector<int> FeaturesInArea(double x, double y, double radius, int min_level = -1,
@@ -117,6 +123,7 @@ class KeyFrame {
   bool bad_ = false;
   bool not_erase_ = false;
   bool origin_ = false;
+  int component_ = 0;
 };
 
 }  // namespace dropd::slam

@@ -24,7 +24,7 @@ struct LocalBundleAdjusterOptions {
   int iterations_first = 5;          // before outlier removal
   int iterations_second = 10;        // after outlier removal
   double chi2_2d = 5.991;            // 95%, 2 DOF, reprojection
-  double chi2_1d = 3.841;            // 95%, 1 DOF, depth prior
+  double chi2_3d = 7.815;            // 95%, 3 DOF, reprojection + depth prior
   bool use_depth_priors = true;      // the paper's unary depth residuals
   int num_threads = 1;               // Ceres threads (the other core tracks)
 

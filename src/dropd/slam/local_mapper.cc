@@ -1,5 +1,7 @@
 #include "dropd/slam/local_mapper.h"
 
+#include <spdlog/spdlog.h>
+
 #include <unordered_set>
 
 #include "dropd/core/errors.h"
@@ -55,6 +57,11 @@ void LocalMapper::ProcessKeyFrame(KeyFrame* keyframe) {
   if (options_.local_ba) {
     const auto ba = bundle_adjuster_.Run(*map_, keyframe, threaded() ? &abort_ba_ : nullptr);
     ba_ms = ba.solve_ms;
+    spdlog::debug("local BA kf {}: {} free + {} fixed keyframes, {} points, {} observations, {} depth "
+                  "priors, {} outliers removed, cost {:.1f} -> {:.1f}, {:.1f} ms{}",
+                  keyframe->id(), ba.local_keyframes, ba.fixed_keyframes, ba.points, ba.observations,
+                  ba.depth_priors, ba.removed_observations, ba.initial_cost, ba.final_cost,
+                  ba.solve_ms, ba.aborted ? " (aborted)" : "");
   }
   if (options_.keyframe_culling) {
     std::lock_guard lock(map_->mutex());

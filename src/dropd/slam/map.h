@@ -28,10 +28,22 @@ class Map {
   std::mutex& mutex() const { return mutex_; }
 
   // The methods below require mutex() to be held by the caller.
+  // The keyframe joins `component`; the first keyframe of a component becomes its origin.
   KeyFrame* CreateKeyFrame(std::size_t frame_id, Timestamp timestamp,
                            std::shared_ptr<const FeatureSet> features, std::vector<double> depths,
-                           const Rigid3d& T_cam_world);
+                           const Rigid3d& T_cam_world, int component = 0);
+  // A fresh component id for a new map started after tracking was lost.
+  int NewComponent() { return ++last_component_; }
+  int NumComponents() const { return last_component_ + 1; }
   MapPoint* CreateMapPoint(const Vec3d& position_world, KeyFrame* reference, cv::Vec3b color);
+  // Restoring a saved map (map_serializer.h): the object keeps its saved id, which must exceed
+  // every id allocated so far; skipped ids stay unused (KeyFrameById returns nullptr for them).
+  // The keyframe's component counts as started (its origin was created, even if since unmarked).
+  KeyFrame* RestoreKeyFrame(std::size_t id, std::size_t frame_id, Timestamp timestamp,
+                            std::shared_ptr<const FeatureSet> features, std::vector<double> depths,
+                            const Rigid3d& T_cam_world, int component, bool origin);
+  MapPoint* RestoreMapPoint(std::size_t id, const Vec3d& position_world, KeyFrame* reference,
+                            cv::Vec3b color);
   // Removes bad objects from the live sets (they stay allocated).
   void EraseKeyFrame(KeyFrame* keyframe);
   void EraseMapPoint(MapPoint* point);
@@ -57,6 +69,8 @@ class Map {
   std::unordered_set<KeyFrame*> keyframes_;
   std::unordered_set<MapPoint*> points_;
   int big_change_index_ = 0;
+  int last_component_ = 0;
+  std::unordered_set<int> components_with_origin_;
 };
 
 }  // namespace dropd::slam

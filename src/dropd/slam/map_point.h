@@ -31,6 +31,8 @@ class MapPoint {
   void SetPosition(const Vec3d& p) { position_ = p; }
   const Vec3d& normal() const { return normal_; }
   const Descriptor& descriptor() const { return descriptor_; }
+  // Restores a saved descriptor (map_serializer.h); otherwise use ComputeDistinctiveDescriptor().
+  void SetDescriptor(const Descriptor& descriptor) { descriptor_ = descriptor; }
   cv::Vec3b color() const { return color_; }
   KeyFrame* reference_keyframe() const { return reference_; }
   std::size_t first_keyframe_id() const { return first_keyframe_id_; }

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <map>
+
 #include "dropd/core/errors.h"
 
 namespace dropd::slam {
@@ -15,14 +17,19 @@ void SystemOptions::Check() const {
   mapping.Check();
   matcher.Check();
   depth_noise.Check();
+  relocaliser.Check();
+  loop.Check();
+  place_recognition.Check();
+  if (NeedsVocabulary()) vocabulary.Check();
 }
 
 SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera,
-                       bool depth_is_sensor)
+                       bool depth_is_sensor, std::shared_ptr<const Vocabulary> vocabulary)
     : options_(options),
       camera_(camera),
       bounds_(ImageBounds::FromCamera(camera)),
-      pyramid_(options.pyramid_scale_factor, options.pyramid_levels) {
+      pyramid_(options.pyramid_scale_factor, options.pyramid_levels),
+      vocabulary_(std::move(vocabulary)) {
   options_.Check();
   camera_.Check();
   const DepthNoiseModel noise(options_.depth_noise);
@@ -31,13 +38,44 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
   mapper_ = std::make_unique<LocalMapper>(options_.mapping, &map_, camera_, bounds_, pyramid_,
                                           options_.matcher, noise, depth_is_sensor,
                                           options_.keyframe_queue_capacity);
-  if (options_.threaded) mapper_->Start();
+  if (options_.NeedsVocabulary()) {
+    if (!vocabulary_) {
+      vocabulary_ = std::make_shared<const Vocabulary>(LoadOrBuildDefaultVocabulary(options_.vocabulary));
+    }
+    database_ = std::make_unique<KeyFrameDatabase>(vocabulary_.get(), options_.place_recognition);
+  }
+  if (options_.loop.enabled) {
+    loop_closer_ = std::make_unique<LoopCloser>(options_.loop, &map_, database_.get(), camera_, bounds_,
+                                                pyramid_, options_.matcher, options_.tracking.pose,
+                                                noise, depth_is_sensor);
+  }
+  if (options_.relocalisation) {
+    relocalizer_ = std::make_unique<Relocalizer>(options_.relocaliser, database_.get(), camera_, bounds_,
+                                                 pyramid_, options_.matcher, options_.tracking.pose,
+                                                 noise, depth_is_sensor);
+    tracker_->SetRelocalizer([this](Frame& frame) { return relocalizer_->Relocalize(frame); });
+  }
+  mapper_->SetKeyFrameSink([this](KeyFrame* keyframe) { OnKeyFrameMapped(keyframe); });
+  if (options_.threaded) {
+    mapper_->Start();
+    if (loop_closer_) loop_closer_->Start();
+  }
 }
 
 SlamSystem::~SlamSystem() { Finish(); }
 
-void SlamSystem::SetKeyFrameConsumer(std::function<void(KeyFrame*)> consumer) {
-  mapper_->SetKeyFrameSink(std::move(consumer));
+void SlamSystem::OnKeyFrameMapped(KeyFrame* keyframe) {
+  if (loop_closer_) {
+    // The loop closer indexes the keyframe after querying with it.
+    if (options_.threaded) {
+      loop_closer_->Enqueue(keyframe);
+    } else {
+      loop_closer_->ProcessKeyFrame(keyframe);
+    }
+  } else if (database_) {
+    database_->Add(keyframe);
+  }
+  if (consumer_) consumer_(keyframe);
 }
 
 TrackingResult SlamSystem::Track(const frontend::FeatureFrame& frame) {
@@ -67,13 +105,50 @@ void SlamSystem::Finish() {
     mapper_->WaitUntilIdle();
     mapper_->Stop();
   }
+  if (loop_closer_) {
+    loop_closer_->WaitUntilIdle();
+    loop_closer_->Stop();
+  }
+}
+
+int SlamSystem::MainComponent() const {
+  std::map<int, std::size_t> frames;
+  for (const auto& record : tracker_->records()) {
+    if (record.reference != nullptr && record.state != TrackingState::kLost) {
+      frames[record.reference->ResolvedComponent()]++;
+    }
+  }
+  int best = 0;
+  std::size_t best_count = 0;
+  for (const auto& [component, count] : frames) {
+    if (count > best_count) {
+      best = component;
+      best_count = count;
+    }
+  }
+  return best;
+}
+
+std::size_t SlamSystem::FramesOutsideMainMap() const {
+  std::lock_guard lock(map_.mutex());
+  const int main = MainComponent();
+  std::size_t outside = 0;
+  for (const auto& record : tracker_->records()) {
+    if (record.reference != nullptr && record.state != TrackingState::kLost &&
+        record.reference->ResolvedComponent() != main) {
+      ++outside;
+    }
+  }
+  return outside;
 }
 
 io::Trajectory SlamSystem::CameraTrajectory() const {
   std::lock_guard lock(map_.mutex());
+  const int main = MainComponent();
   io::Trajectory trajectory;
   for (const auto& record : tracker_->records()) {
     if (record.reference == nullptr || record.state == TrackingState::kLost) continue;
+    if (record.reference->ResolvedComponent() != main) continue;
     const Rigid3d T_cam_world = record.T_cam_ref * record.reference->ResolvedT_cam_world();
     trajectory.push_back({record.timestamp, T_cam_world.Inverse()});
   }
@@ -83,8 +158,9 @@ io::Trajectory SlamSystem::CameraTrajectory() const {
 io::Trajectory SlamSystem::KeyFrameTrajectory() const {
   std::lock_guard lock(map_.mutex());
   io::Trajectory trajectory;
+  const int main = MainComponent();
   for (KeyFrame* kf : map_.KeyFrames()) {
-    if (!kf->IsBad()) trajectory.push_back({kf->timestamp(), kf->T_world_cam()});
+    if (!kf->IsBad() && kf->component() == main) trajectory.push_back({kf->timestamp(), kf->T_world_cam()});
   }
   return trajectory;
 }

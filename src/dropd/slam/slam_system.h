@@ -1,9 +1,9 @@
 #pragma once
 
 // The SLAM back end behind one object: feed it the front end's FeatureFrames in time order and read
-// back poses, trajectories and the map. It owns the map, the tracker and local mapping (inline in
-// sequential mode, or on a second thread), and routes new keyframes to local mapping and to any
-// installed keyframe consumer (loop closing).
+// back poses, trajectories and the map. It owns the map, the tracker, local mapping and loop
+// closing (inline in sequential mode, each on its own thread otherwise), the place-recognition
+// vocabulary and keyframe database, and the relocaliser the tracker falls back on.
 
 #include <functional>
 #include <memory>
@@ -12,10 +12,14 @@
 #include "dropd/core/pinhole_camera.h"
 #include "dropd/frontend/feature_frame.h"
 #include "dropd/io/trajectory.h"
+#include "dropd/slam/keyframe_database.h"
 #include "dropd/slam/local_mapper.h"
+#include "dropd/slam/loop_closer.h"
 #include "dropd/slam/map.h"
+#include "dropd/slam/relocalizer.h"
 #include "dropd/slam/system_options.h"
 #include "dropd/slam/tracker.h"
+#include "dropd/slam/vocabulary.h"
 
 namespace dropd::slam {
 
@@ -27,7 +31,10 @@ struct MapPointExport {
 
 class SlamSystem {
  public:
-  SlamSystem(const SystemOptions& options, const PinholeCamera& camera, bool depth_is_sensor);
+  // `vocabulary` may be null: it is then loaded or built as options.vocabulary says (only when
+  // loop closing or relocalisation is on).
+  SlamSystem(const SystemOptions& options, const PinholeCamera& camera, bool depth_is_sensor,
+             std::shared_ptr<const Vocabulary> vocabulary = nullptr);
   ~SlamSystem();
   SlamSystem(const SlamSystem&) = delete;
   SlamSystem& operator=(const SlamSystem&) = delete;
@@ -36,11 +43,15 @@ class SlamSystem {
   // lost and the system carries on with the next one.
   TrackingResult Track(const frontend::FeatureFrame& frame);
 
-  // Waits for local mapping to finish its queue (and stops the mapping thread).
+  // Waits for local mapping and loop closing (global BA included) to finish and stops their
+  // threads.
   void Finish();
 
-  // Every tracked frame (lost ones are skipped), with poses following all map corrections.
+  // Every tracked frame of the largest map (lost frames, and frames of maps never merged into it,
+  // are skipped), with poses following all map corrections.
   io::Trajectory CameraTrajectory() const;
+  // Frames tracked in maps other than the one CameraTrajectory reports.
+  std::size_t FramesOutsideMainMap() const;
   io::Trajectory KeyFrameTrajectory() const;
   std::vector<MapPointExport> MapPoints() const;
   std::size_t NumKeyFrames() const;
@@ -49,21 +60,32 @@ class SlamSystem {
   Map& map() { return map_; }
   Tracker& tracker() { return *tracker_; }
   LocalMapper& local_mapper() { return *mapper_; }
+  LoopCloser* loop_closer() { return loop_closer_.get(); }
+  Relocalizer* relocalizer() { return relocalizer_.get(); }
+  KeyFrameDatabase* keyframe_database() { return database_.get(); }
   const PinholeCamera& camera() const { return camera_; }
   const ScalePyramid& pyramid() const { return pyramid_; }
   const SystemOptions& options() const { return options_; }
 
-  // Called with every keyframe after local mapping (e.g. the loop closer). Set before tracking.
-  void SetKeyFrameConsumer(std::function<void(KeyFrame*)> consumer);
+  // Called with every keyframe after local mapping and loop detection. Set before tracking.
+  void SetKeyFrameConsumer(std::function<void(KeyFrame*)> consumer) { consumer_ = std::move(consumer); }
 
  private:
+  void OnKeyFrameMapped(KeyFrame* keyframe);
+  int MainComponent() const;  // requires the map lock
+
   SystemOptions options_;
   PinholeCamera camera_;
   ImageBounds bounds_;
   ScalePyramid pyramid_;
   Map map_;
+  std::shared_ptr<const Vocabulary> vocabulary_;
+  std::unique_ptr<KeyFrameDatabase> database_;
   std::unique_ptr<Tracker> tracker_;
   std::unique_ptr<LocalMapper> mapper_;
+  std::unique_ptr<LoopCloser> loop_closer_;
+  std::unique_ptr<Relocalizer> relocalizer_;
+  std::function<void(KeyFrame*)> consumer_;
   bool finished_ = false;
 };
 

@@ -4,7 +4,11 @@
 // config by app/config_loader and documented key by key in docs/configuration.md.
 
 #include "dropd/slam/depth_noise_model.h"
+#include "dropd/slam/keyframe_database.h"
 #include "dropd/slam/local_mapper_options.h"
+#include "dropd/slam/loop_closer_options.h"
+#include "dropd/slam/relocalizer.h"
+#include "dropd/slam/vocabulary_cache.h"
 #include "dropd/slam/matcher_options.h"
 #include "dropd/slam/tracker_options.h"
 
@@ -22,6 +26,16 @@ struct SystemOptions {
   LocalMapperOptions mapping;
   MatcherOptions matcher;
   DepthNoiseOptions depth_noise;
+
+  // Place recognition: loop closing and relocalisation share the vocabulary and the keyframe
+  // database. Both off means no vocabulary is loaded or built.
+  bool relocalisation = true;
+  RelocalizerOptions relocaliser;
+  LoopCloserOptions loop;  // loop.enabled switches loop closing
+  KeyFrameDatabaseOptions place_recognition;
+  VocabularyCacheOptions vocabulary;
+
+  bool NeedsVocabulary() const { return relocalisation || loop.enabled; }
 
   void Check() const;
 };

@@ -57,6 +57,7 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
                               Timestamp timestamp, bool mapper_idle) {
   Stopwatch timer;
   std::lock_guard lock(map_->mutex());
+  if (map_->big_change_index() != seen_map_change_) ResyncWithMap();
   Frame frame(frame_index, timestamp, std::move(features));
   ApplyDepthScale(frame, depth_scale_.Prediction());
   TrackingResult result;
@@ -93,6 +94,13 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
       state_ = TrackingState::kLost;
     }
     result.inliers = inliers;
+    // Only frames that could have been relocalised count towards giving up on the map: a second
+    // of blank or blurred frames must not start a new map before the first good frame is tried.
+    if (state_ != TrackingState::kLost) {
+      consecutive_lost_ = 0;
+    } else if (static_cast<int>(frame.size()) >= options_.min_init_points) {
+      ++consecutive_lost_;
+    }
     if (state_ != TrackingState::kLost) {
       velocity_ = last_frame_.has_pose
                       ? std::optional<Rigid3d>(frame.T_cam_world * last_frame_.T_cam_world.Inverse())
@@ -101,12 +109,25 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
     } else {
       velocity_.reset();
       frame.has_pose = false;
+      if (options_.new_map_after_lost_frames > 0 &&
+          consecutive_lost_ >= options_.new_map_after_lost_frames) {
+        // Give up on the current map for now: the next frame with depth starts a new one.
+        component_ = map_->NewComponent();
+        state_ = TrackingState::kNotInitialized;
+        reference_keyframe_ = nullptr;
+        consecutive_lost_ = 0;
+        spdlog::warn("frame {}: lost for {} frames, starting map {}", frame.id,
+                     options_.new_map_after_lost_frames, component_);
+      }
     }
   }
   result.state = state_;
   result.matches = frame.NumMatches();
   result.depth_scale = depth_scale_.Prediction();
-  if (frame.has_pose) result.T_world_cam = frame.T_cam_world.Inverse();
+  if (frame.has_pose) {
+    result.T_world_cam = frame.T_cam_world.Inverse();
+    last_known_T_cam_world_ = frame.T_cam_world;
+  }
   Record(frame, state_);
   last_frame_ = std::move(frame);
   result.tracking_ms = timer.ElapsedMs();
@@ -126,10 +147,11 @@ bool Tracker::Initialize(Frame& frame) {
                   options_.min_init_points);
     return false;
   }
-  frame.T_cam_world = Rigid3d();
+  // A first map starts at the origin; a later one where the camera was last known to be.
+  frame.T_cam_world = last_known_T_cam_world_.value_or(Rigid3d());
   frame.has_pose = true;
   KeyFrame* kf = map_->CreateKeyFrame(frame.id, frame.timestamp, frame.features, frame.depths,
-                                      frame.T_cam_world);
+                                      frame.T_cam_world, component_);
   for (std::size_t i = 0; i < frame.size(); ++i) {
     if (frame.depths[i] <= 0.0) continue;
     const Vec3d p_world = frame.PointInCamera(static_cast<int>(i), camera_);
@@ -145,7 +167,8 @@ bool Tracker::Initialize(Frame& frame) {
   last_keyframe_frame_ = frame.id;
   frame.reference_keyframe = kf;
   local_keyframes_ = {kf};
-  spdlog::info("map initialised at frame {} with {} points", frame.id, map_->NumMapPoints());
+  spdlog::info("map {} initialised at frame {} with {} points", component_, frame.id,
+               map_->NumMapPoints());
   return true;
 }
 
@@ -179,7 +202,7 @@ int Tracker::OptimizePose(Frame& frame) {
     obs.point_world = mp->position();
     obs.pixel = frame.features->keypoints[i];
     obs.inv_sigma2_px = pyramid_.inv_sigma2[frame.features->levels[i]];
-    if (frame.depths[i] > 0.0) {
+    if (options_.pose_depth_residuals && frame.depths[i] > 0.0) {
       obs.depth = frame.depths[i];
       obs.inv_sigma_depth = depth_noise_.InvSigma(obs.depth, depth_is_sensor_);
     }
@@ -324,8 +347,9 @@ bool Tracker::NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle)
 }
 
 KeyFrame* Tracker::CreateKeyFrame(Frame& frame) {
+  const int component = reference_keyframe_ ? reference_keyframe_->component() : component_;
   KeyFrame* kf = map_->CreateKeyFrame(frame.id, frame.timestamp, frame.features, frame.depths,
-                                      frame.T_cam_world);
+                                      frame.T_cam_world, component);
   for (std::size_t i = 0; i < frame.size(); ++i) {
     if (frame.map_points[i] != nullptr) kf->AddMapPoint(static_cast<int>(i), frame.map_points[i]);
   }
@@ -355,6 +379,14 @@ KeyFrame* Tracker::CreateKeyFrame(Frame& frame) {
   last_keyframe_frame_ = frame.id;
   frame.reference_keyframe = kf;
   return kf;
+}
+
+void Tracker::ResyncWithMap() {
+  seen_map_change_ = map_->big_change_index();
+  if (records_.empty() || !last_frame_.has_pose) return;
+  const TrajectoryRecord& last = records_.back();
+  if (last.reference == nullptr) return;
+  last_frame_.T_cam_world = last.T_cam_ref * last.reference->ResolvedT_cam_world();
 }
 
 void Tracker::Record(const Frame& frame, TrackingState state) {

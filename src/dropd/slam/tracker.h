@@ -69,6 +69,8 @@ class Tracker {
   bool NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle) const;
   KeyFrame* CreateKeyFrame(Frame& frame);
   void Record(const Frame& frame, TrackingState state);
+  // After loop closure / global BA moved the map, re-express the last frame in the new map frame.
+  void ResyncWithMap();
 
   TrackerOptions options_;
   Map* map_;
@@ -91,6 +93,10 @@ class Tracker {
   std::vector<KeyFrame*> local_keyframes_;
   std::vector<MapPoint*> local_points_;
   std::vector<TrajectoryRecord> records_;
+  int seen_map_change_ = 0;
+  int consecutive_lost_ = 0;
+  int component_ = 0;                 // map component new keyframes join
+  std::optional<Rigid3d> last_known_T_cam_world_;  // where a new map starts
 };
 
 }  // namespace dropd::slam

@@ -10,6 +10,9 @@ namespace dropd::slam {
 
 struct TrackerOptions {
   int min_init_points = 50;             // keypoints with valid depth to start a map
+  // Use each keypoint's measured depth as a residual in motion-only optimisation (as RGB-D
+  // ORB-SLAM does with its virtual stereo coordinate); otherwise depth only creates map points.
+  bool pose_depth_residuals = true;
   double motion_radius_factor = 2.0;    // x matcher.projection_radius_px for last-frame search
   int min_motion_matches = 20;          // retry with a doubled radius below this
   int min_motion_inliers = 10;          // below: fall back to reference-keyframe tracking
@@ -31,6 +34,10 @@ struct TrackerOptions {
   int keyframe_min_inliers = 15;          // never insert on a weaker frame
   int new_points_min = 100;               // points created per keyframe: at least the N nearest
   double new_points_max_depth = 0.0;      // m; 0 = no limit beyond the N nearest + all close ones
+  // Lost for this many consecutive frames (relocalisation failing too): start a new map from the
+  // next frame with enough depth, placed at the last known pose; loop closing merges it back when
+  // it recognises the old map. 0 = never start a new map.
+  int new_map_after_lost_frames = 30;
   PoseOptimizerOptions pose;
   DepthScaleOptions depth_scale;
 

@@ -1,0 +1,95 @@
+#include "dropd/app/perception_config.h"
+
+namespace dropd::app {
+namespace {
+
+void ReadDepth(const YamlReader& y, RunConfig* c) {
+  auto& d = c->depth;
+  y.Read("depth.model", &d.model);
+  y.Read("depth.preset", &d.preset);
+  y.Read("depth.models_root", &d.models_root);
+  y.Read("depth.backend.device", &d.device);
+  y.Read("depth.backend.num_threads", &d.num_threads);
+  y.Read("depth.scaling", &d.scaling.strategy);
+  y.Read("depth.global_scale", &d.scaling.global_scale);
+  y.Read("depth.min_oracle_pixels", &d.scaling.min_oracle_pixels);
+  y.Read("depth.simulated_preset", &c->simulated_preset);
+  int seed = static_cast<int>(c->simulated_seed);
+  if (y.Read("depth.simulated_seed", &seed)) c->simulated_seed = static_cast<uint64_t>(seed);
+  if (y.Has("depth.d_min") || y.Has("depth.d_max") || y.Has("depth.range_mode")) {
+    perception::DepthRangeOptions range = d.range.value_or(perception::DepthRangeOptions{});
+    y.Read("depth.d_min", &range.d_min);
+    y.Read("depth.d_max", &range.d_max);
+    y.Read("depth.range_mode", &range.mode);
+    d.range = range;
+  }
+  auto& n = d.network;
+  y.Read("depth.resize_mode", &n.resize_mode);
+  y.Read("depth.input_width", &n.input_width);
+  y.Read("depth.input_height", &n.input_height);
+  y.Read("depth.short_side", &n.short_side);
+  y.Read("depth.size_multiple", &n.size_multiple);
+  y.Read("depth.layout", &n.layout);
+  y.Read("depth.output_index", &n.output_index);
+  y.Read("depth.output_units", &n.output_units);
+  y.Read("depth.inverse_factor", &n.inverse_factor);
+}
+
+void ReadKeypoints(const YamlReader& y, RunConfig* c) {
+  auto& k = c->keypoints;
+  y.Read("keypoints.detector", &k.detector);
+  y.Read("keypoints.budget", &k.budget);
+  std::string model;
+  if (y.Read("keypoints.model_path", &model)) k.model_path = model;
+  y.Read("keypoints.keynet.num_levels", &k.keynet.num_levels);
+  y.Read("keypoints.keynet.scale_factor", &k.keynet.scale_factor);
+  y.Read("keypoints.keynet.nms_size", &k.keynet.nms_size);
+  y.Read("keypoints.keynet.border_px", &k.keynet.border_px);
+  y.Read("keypoints.keynet.score_threshold", &k.keynet.score_threshold);
+  y.Read("keypoints.orb.num_levels", &k.orb.num_levels);
+  y.Read("keypoints.orb.scale_factor", &k.orb.scale_factor);
+  y.Read("keypoints.orb.fast_threshold", &k.orb.fast_threshold);
+  y.Read("keypoints.orb.min_fast_threshold", &k.orb.min_fast_threshold);
+}
+
+void ReadSegmentation(const YamlReader& y, RunConfig* c) {
+  auto& s = c->segmentation;
+  y.Read("segmentation.model", &s.model);
+  y.Read("segmentation.models_root", &s.models_root);
+  y.Read("segmentation.backend.device", &s.device);
+  y.Read("segmentation.backend.num_threads", &s.num_threads);
+  y.Read("segmentation.input_width", &s.yolo.input_width);
+  y.Read("segmentation.input_height", &s.yolo.input_height);
+  y.Read("segmentation.score_threshold", &s.yolo.score_threshold);
+  y.Read("segmentation.iou_threshold", &s.yolo.iou_threshold);
+  y.Read("segmentation.max_detections", &s.yolo.max_detections);
+  y.Read("segmentation.mask_threshold", &s.yolo.mask_threshold);
+  auto& m = c->masking;
+  y.Read("masking.dynamic_classes", &m.dynamic_classes);
+  y.Read("masking.dilation_radius_px", &m.dilation_radius_px);
+  y.Read("masking.min_score", &m.min_score);
+}
+
+void ReadFrontend(const YamlReader& y, RunConfig* c) {
+  auto& f = c->frontend;
+  y.Read("frontend.num_threads", &f.num_threads);
+  y.Read("frontend.keep_gray", &f.keep_gray);
+  y.Read("frontend.keep_color", &f.keep_color);
+  y.Read("frontend.keep_depth_map", &f.keep_depth_map);
+  std::string interpolation;
+  if (y.Read("frontend.depth_lookup", &interpolation)) {
+    f.depth_lookup.interpolation = frontend::ParseDepthInterpolation(interpolation);
+  }
+  y.Read("frontend.max_neighbour_ratio", &f.depth_lookup.max_neighbour_ratio);
+}
+
+}  // namespace
+
+void ReadPerceptionOptions(const YamlReader& yaml, RunConfig* config) {
+  ReadDepth(yaml, config);
+  ReadKeypoints(yaml, config);
+  ReadSegmentation(yaml, config);
+  ReadFrontend(yaml, config);
+}
+
+}  // namespace dropd::app

@@ -1,0 +1,93 @@
+#include "dropd/app/run_config.h"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+#include "dropd/app/perception_config.h"
+#include "dropd/app/slam_config.h"
+#include "dropd/io/camera_config.h"
+#include "dropd/slam/depth_scale_estimator.h"
+
+namespace dropd::app {
+namespace {
+
+void ReadRunBlock(const YamlReader& y, RunConfig* c) {
+  y.Read("dataset.source", &c->dataset);
+  int start = 0;
+  if (y.Read("run.start_frame", &start)) {
+    if (start < 0) throw ConfigError("run.start_frame", "must be >= 0");
+    c->start_frame = static_cast<std::size_t>(start);
+  }
+  int max_frames = 0;
+  if (y.Read("run.max_frames", &max_frames)) {
+    if (max_frames < 0) throw ConfigError("run.max_frames", "must be >= 0 (0 = all)");
+    c->max_frames = static_cast<std::size_t>(max_frames);
+  }
+  y.Read("run.pipelined", &c->pipelined);
+  y.Read("run.flush_every_frames", &c->flush_every_frames);
+  if (c->flush_every_frames < 1) throw ConfigError("run.flush_every_frames", "must be >= 1");
+}
+
+}  // namespace
+
+RunConfig LoadRunConfig(const std::string& path) {
+  RunConfig config;
+  if (path.empty()) return config;
+  const YamlReader yaml = YamlReader::FromFile(path);
+  config.source_file = path;
+  ReadRunBlock(yaml, &config);
+  config.sequence = io::ReadSequenceOptions(yaml, "dataset");
+  config.camera = io::ReadCameraBlock(yaml, "camera");
+  ReadPerceptionOptions(yaml, &config);
+  ReadSlamOptions(yaml, &config.slam);
+  config.eval = eval::ReadAteOptions(yaml, "eval");
+  const auto unused = yaml.UnusedKeys();
+  if (!unused.empty()) {
+    std::string list;
+    for (const auto& key : unused) list += (list.empty() ? "" : ", ") + key;
+    throw ConfigError(unused.front(), "unknown key(s) in " + path + ": " + list +
+                                          " (see docs/configuration.md)");
+  }
+  return config;
+}
+
+nlohmann::json RunConfigToJson(const RunConfig& c) {
+  nlohmann::json j;
+  j["dataset"] = c.dataset;
+  j["config_file"] = c.source_file;
+  j["run"] = {{"start_frame", c.start_frame}, {"max_frames", c.max_frames}, {"pipelined", c.pipelined}};
+  if (c.camera) j["camera"] = c.camera->ToString();
+  j["depth"] = {{"model", c.depth.model},
+                {"scaling", c.depth.scaling.strategy},
+                {"global_scale", c.depth.scaling.global_scale},
+                {"simulated_preset", c.simulated_preset}};
+  if (c.depth.range) {
+    j["depth"]["d_min"] = c.depth.range->d_min;
+    j["depth"]["d_max"] = c.depth.range->d_max;
+    j["depth"]["range_mode"] = c.depth.range->mode;
+  }
+  j["keypoints"] = {{"detector", c.keypoints.detector}, {"budget", c.keypoints.budget}};
+  j["segmentation"] = {{"model", c.segmentation.model}};
+  j["masking"] = {{"dynamic_classes", c.masking.dynamic_classes},
+                  {"dilation_radius_px", c.masking.dilation_radius_px}};
+  j["frontend"] = {{"num_threads", c.frontend.num_threads}};
+  const auto& s = c.slam;
+  j["slam"] = {{"threaded", s.threaded},
+               {"depth_scale_mode", slam::DepthScaleModeName(s.tracking.depth_scale.mode)},
+               {"depth_scale_global_factor", s.tracking.depth_scale.global_factor},
+               {"pose_depth_residuals", s.tracking.pose_depth_residuals},
+               {"local_ba", s.mapping.local_ba},
+               {"depth_priors", s.mapping.ba.use_depth_priors},
+               {"sensor_depth_sigma", {s.depth_noise.sensor_min_sigma, s.depth_noise.sensor_quadratic}},
+               {"predicted_depth_sigma", {s.depth_noise.predicted_min_sigma, s.depth_noise.predicted_relative}}};
+  j["eval"] = {{"max_difference", c.eval.max_difference}, {"offset", c.eval.offset}};
+  return j;
+}
+
+void LogRunConfig(const RunConfig& config) {
+  const nlohmann::json j = RunConfigToJson(config);
+  for (const auto& [section, value] : j.items()) spdlog::info("config {}: {}", section, value.dump());
+}
+
+}  // namespace dropd::app

@@ -1,0 +1,46 @@
+#pragma once
+
+// The command-line flags shared by `dropd run`, `dropd demo`, `dropd bench` and `dropd ablate`,
+// and how they override the YAML config: flags win over the file, the file over the defaults.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "dropd/app/run_config.h"
+
+namespace dropd::app {
+
+struct RunFlags {
+  std::string dataset;
+  std::string config;
+  std::string out = "dropd_output";
+  std::optional<std::string> depth;      // sensor | fastdepth | MODEL_PATH | simulated[:PRESET]
+  std::optional<std::string> keypoints;  // keynet | orb
+  std::optional<std::string> masks;      // yolo | selfie | none | gt
+  std::optional<int> features;
+  std::optional<std::string> camera;     // preset name
+  std::optional<std::string> depth_scale;  // raw | global | map_consistent
+  std::optional<double> global_scale;
+  std::optional<double> d_max;
+  std::optional<std::string> loop_closing;  // on | off
+  std::optional<std::string> save_map;
+  std::optional<std::string> load_map;
+  bool localization = false;
+  std::optional<int> max_frames;
+  bool sequential = false;
+  bool json = false;
+};
+
+void AddRunFlags(CLI::App* cmd, RunFlags* flags);
+
+// Defaults <- YAML (flags.config) <- flags.
+RunConfig ResolveRunConfig(const RunFlags& flags);
+
+// Human-readable end-of-run summary (stdout).
+std::string FormatRunSummary(const nlohmann::json& metrics, const std::filesystem::path& out_dir);
+
+}  // namespace dropd::app

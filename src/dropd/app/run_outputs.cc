@@ -1,0 +1,147 @@
+#include "dropd/app/run_outputs.h"
+
+#include <spdlog/spdlog.h>
+
+#include <set>
+#include <sstream>
+
+#include "dropd/core/statistics.h"
+#include "dropd/io/atomic_file_writer.h"
+#include "dropd/io/ply_writer.h"
+#include "dropd/io/tum_trajectory_io.h"
+
+namespace dropd::app {
+namespace {
+
+nlohmann::json Stats(const std::vector<double>& values) {
+  if (values.empty()) return nullptr;
+  return {{"median_ms", stats::Median(values)}, {"p90_ms", stats::Percentile(values, 90.0)},
+          {"mean_ms", stats::Mean(values)}, {"max_ms", stats::Max(values)}};
+}
+
+nlohmann::json AteJson(const eval::AteResult& a) {
+  return {{"rmse", a.rmse}, {"mean", a.mean},   {"median", a.median}, {"std", a.std},
+          {"min", a.min},   {"max", a.max},     {"pairs", a.pairs},   {"scale", a.scale}};
+}
+
+std::string FramesCsv(const RunResult& run) {
+  std::set<std::string> keys;
+  for (const auto& f : run.frames) {
+    for (const auto& [k, v] : f.timings_ms) keys.insert(k);
+  }
+  std::ostringstream out;
+  out << "index,timestamp,state,method,keypoints,removed_dynamic,without_depth,matches,inliers,keyframe,depth_scale";
+  for (const auto& k : keys) out << "," << k << "_ms";
+  out << "\n";
+  for (const auto& f : run.frames) {
+    out << f.index << "," << std::fixed;
+    out.precision(6);
+    out << f.timestamp << "," << f.state << "," << f.method << "," << f.keypoints << ","
+        << f.removed_dynamic << "," << f.without_depth << "," << f.matches << "," << f.inliers << ","
+        << (f.keyframe ? 1 : 0) << "," << f.depth_scale;
+    out.precision(3);
+    for (const auto& k : keys) {
+      const auto it = f.timings_ms.find(k);
+      out << "," << (it == f.timings_ms.end() ? 0.0 : it->second);
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+TrajectoryEvaluation EvaluateTrajectory(const io::Trajectory& estimate, io::SequenceReader& reader,
+                                        const eval::AteOptions& options) {
+  TrajectoryEvaluation evaluation;
+  const auto gt_path = reader.GroundTruthPath();
+  if (!gt_path) {
+    evaluation.note = "the sequence has no ground truth";
+    return evaluation;
+  }
+  try {
+    evaluation.groundtruth = io::ReadTumTrajectory(*gt_path);
+    eval::AteOptions se3 = options;
+    se3.align = eval::AteOptions::kSe3;
+    evaluation.se3 = eval::ComputeAte(evaluation.groundtruth, estimate, se3);
+    eval::AteOptions sim3 = options;
+    sim3.align = eval::AteOptions::kSim3;
+    evaluation.sim3 = eval::ComputeAte(evaluation.groundtruth, estimate, sim3);
+    evaluation.rpe = eval::ComputeRpe(evaluation.se3->matched.gt, evaluation.se3->est_aligned);
+  } catch (const Error& e) {
+    evaluation.note = e.what();
+    spdlog::warn("no trajectory evaluation: {}", e.what());
+  }
+  return evaluation;
+}
+
+nlohmann::json BuildMetrics(const RunResult& run, Pipeline& pipeline, const RunConfig& config,
+                            const TrajectoryEvaluation& evaluation) {
+  nlohmann::json m;
+  int tracked = 0, lost = 0, weak = 0, keyframes_inserted = 0;
+  std::map<std::string, std::vector<double>> timings;
+  for (const auto& f : run.frames) {
+    tracked += f.state == "ok" || f.state == "weak";
+    weak += f.state == "weak";
+    lost += f.state == "lost" || f.state == "not_initialized";
+    keyframes_inserted += f.keyframe;
+    for (const auto& [k, v] : f.timings_ms) timings[k].push_back(v);
+  }
+  m["sequence"] = pipeline.reader().Name();
+  m["frames"] = run.frames.size();
+  m["tracked_frames"] = tracked;
+  m["weak_frames"] = weak;
+  m["lost_frames"] = lost;
+  m["keyframes"] = pipeline.slam().NumKeyFrames();
+  m["keyframes_inserted"] = keyframes_inserted;
+  m["map_points"] = pipeline.slam().NumMapPoints();
+  m["interrupted"] = run.interrupted;
+  m["wall_seconds"] = run.wall_seconds;
+  m["fps"] = run.wall_seconds > 0 ? run.frames.size() / run.wall_seconds : 0.0;
+  for (const auto& [k, v] : timings) m["timing"][k == "total" ? "frontend_total" : k] = Stats(v);
+  const auto mapper = pipeline.slam().local_mapper().Stats();
+  m["timing"]["local_mapping_per_keyframe"] = Stats(mapper.keyframe_ms);
+  m["timing"]["local_ba_per_keyframe"] = Stats(mapper.ba_ms);
+  m["mapping"] = {{"triangulated_points", mapper.triangulated_points},
+                  {"culled_points", mapper.culled_points},
+                  {"culled_keyframes", mapper.culled_keyframes},
+                  {"fused_points", mapper.fused_points}};
+  m["depth_source"] = pipeline.depth_name();
+  m["depth_is_sensor"] = pipeline.depth_is_sensor();
+  if (evaluation.se3) {
+    m["ate_se3"] = AteJson(*evaluation.se3);
+    m["ate_rmse"] = evaluation.se3->rmse;
+  }
+  if (evaluation.sim3) m["ate_sim3"] = AteJson(*evaluation.sim3);
+  if (evaluation.rpe && evaluation.rpe->pairs > 0) {
+    m["rpe_trans_rmse"] = evaluation.rpe->translation.rmse;
+    m["rpe_rot_rmse_deg"] = evaluation.rpe->rotation_deg.rmse;
+  }
+  if (!evaluation.note.empty()) m["evaluation_note"] = evaluation.note;
+  m["config"] = RunConfigToJson(config);
+  return m;
+}
+
+void WriteTrajectories(const std::filesystem::path& out_dir, slam::SlamSystem& slam) {
+  io::WriteTumTrajectory(out_dir / "CameraTrajectory.txt", slam.CameraTrajectory());
+  io::WriteTumTrajectory(out_dir / "KeyFrameTrajectory.txt", slam.KeyFrameTrajectory());
+}
+
+nlohmann::json WriteRunOutputs(const std::filesystem::path& out_dir, const RunResult& run,
+                               Pipeline& pipeline, const RunConfig& config,
+                               TrajectoryEvaluation* evaluation_out) {
+  std::filesystem::create_directories(out_dir);
+  WriteTrajectories(out_dir, pipeline.slam());
+  std::vector<io::ColoredPoint> points;
+  for (const auto& p : pipeline.slam().MapPoints()) points.push_back({p.position, p.color});
+  io::WritePly(out_dir / "map.ply", points);
+  io::WriteFileAtomically(out_dir / "frames.csv", FramesCsv(run));
+  TrajectoryEvaluation evaluation =
+      EvaluateTrajectory(pipeline.slam().CameraTrajectory(), pipeline.reader(), config.eval);
+  const nlohmann::json metrics = BuildMetrics(run, pipeline, config, evaluation);
+  io::WriteFileAtomically(out_dir / "metrics.json", metrics.dump(2) + "\n");
+  if (evaluation_out) *evaluation_out = std::move(evaluation);
+  return metrics;
+}
+
+}  // namespace dropd::app

@@ -1,0 +1,53 @@
+#pragma once
+
+// Drives a Pipeline over its sequence: reads frames, runs the front end and tracks them, records
+// per-frame states and timings. In pipelined mode the front end of the next frame runs on a
+// producer thread while the current one is tracked (linked by a bounded queue); otherwise
+// everything is sequential and, with sequential modules and back end, deterministic.
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dropd/app/pipeline.h"
+
+namespace dropd::app {
+
+struct FrameLog {
+  std::size_t index = 0;
+  Timestamp timestamp = 0.0;
+  std::string state;
+  std::string method;
+  int keypoints = 0;
+  int removed_dynamic = 0;
+  int without_depth = 0;
+  int matches = 0;
+  int inliers = 0;
+  bool keyframe = false;
+  double depth_scale = 1.0;
+  std::map<std::string, double> timings_ms;  // front-end modules + "tracking"
+  std::string error;
+};
+
+struct RunHooks {
+  // Called after each tracked frame with (frames done, total if known).
+  std::function<void(std::size_t, std::optional<std::size_t>)> progress;
+  // Called every `flush_every_frames` frames, e.g. to rewrite the trajectory on disk.
+  std::function<void()> periodic;
+  const std::atomic<bool>* stop = nullptr;  // set by SIGINT: finish the current frame, then stop
+  // Optional: sees every front-end output before tracking (reports keep a few frames).
+  std::function<void(const frontend::FeatureFrame&, const io::InputFrame&)> inspect;
+};
+
+struct RunResult {
+  std::vector<FrameLog> frames;
+  double wall_seconds = 0.0;
+  bool interrupted = false;
+};
+
+RunResult RunSession(Pipeline& pipeline, const RunConfig& config, const RunHooks& hooks);
+
+}  // namespace dropd::app

@@ -1,0 +1,119 @@
+#include "dropd/app/slam_config.h"
+
+#include <string>
+
+namespace dropd::app {
+namespace {
+
+void ReadTracking(const YamlReader& y, slam::TrackerOptions* t) {
+  const std::string p = "slam.tracking.";
+  y.Read(p + "min_init_points", &t->min_init_points);
+  y.Read(p + "pose_depth_residuals", &t->pose_depth_residuals);
+  y.Read(p + "motion_radius_factor", &t->motion_radius_factor);
+  y.Read(p + "min_motion_matches", &t->min_motion_matches);
+  y.Read(p + "min_motion_inliers", &t->min_motion_inliers);
+  y.Read(p + "min_reference_matches", &t->min_reference_matches);
+  y.Read(p + "min_reference_inliers", &t->min_reference_inliers);
+  y.Read(p + "local_map_radius_factor", &t->local_map_radius_factor);
+  y.Read(p + "max_local_keyframes", &t->max_local_keyframes);
+  y.Read(p + "local_keyframe_neighbors", &t->local_keyframe_neighbors);
+  y.Read(p + "local_map_min_view_cos", &t->local_map_min_view_cos);
+  y.Read(p + "min_inliers_ok", &t->min_inliers_ok);
+  y.Read(p + "min_inliers_weak", &t->min_inliers_weak);
+  y.Read(p + "max_frames_between_keyframes", &t->max_frames_between_keyframes);
+  y.Read(p + "min_frames_between_keyframes", &t->min_frames_between_keyframes);
+  y.Read(p + "keyframe_tracked_ratio", &t->keyframe_tracked_ratio);
+  y.Read(p + "close_depth", &t->close_depth);
+  y.Read(p + "close_tracked_min", &t->close_tracked_min);
+  y.Read(p + "close_untracked_min", &t->close_untracked_min);
+  y.Read(p + "keyframe_min_inliers", &t->keyframe_min_inliers);
+  y.Read(p + "new_points_min", &t->new_points_min);
+  y.Read(p + "new_points_max_depth", &t->new_points_max_depth);
+  const std::string q = "slam.pose_optimizer.";
+  y.Read(q + "rounds", &t->pose.rounds);
+  y.Read(q + "iterations_per_round", &t->pose.iterations_per_round);
+  y.Read(q + "chi2_2d", &t->pose.chi2_2d);
+  y.Read(q + "chi2_3d", &t->pose.chi2_3d);
+  const std::string d = "slam.depth_scale.";
+  std::string mode;
+  if (y.Read(d + "mode", &mode)) t->depth_scale.mode = slam::ParseDepthScaleMode(mode);
+  y.Read(d + "global_factor", &t->depth_scale.global_factor);
+  y.Read(d + "min_samples", &t->depth_scale.min_samples);
+  y.Read(d + "mad_threshold", &t->depth_scale.mad_threshold);
+  y.Read(d + "max_change", &t->depth_scale.max_change);
+  y.Read(d + "smoothing", &t->depth_scale.smoothing);
+}
+
+void ReadMapping(const YamlReader& y, slam::LocalMapperOptions* m) {
+  const std::string p = "slam.mapping.";
+  y.Read(p + "covisibility_min_shared", &m->covisibility_min_shared);
+  y.Read(p + "triangulation", &m->triangulation);
+  y.Read(p + "triangulation_neighbors", &m->triangulation_neighbors);
+  y.Read(p + "min_baseline_ratio", &m->min_baseline_ratio);
+  y.Read(p + "min_parallax_cos", &m->min_parallax_cos);
+  y.Read(p + "chi2_2d", &m->chi2_2d);
+  y.Read(p + "scale_consistency", &m->scale_consistency);
+  y.Read(p + "fuse_neighbors", &m->fuse_neighbors);
+  y.Read(p + "fuse_second_neighbors", &m->fuse_second_neighbors);
+  y.Read(p + "fuse_radius_px", &m->fuse_radius_px);
+  y.Read(p + "cull_min_found_ratio", &m->cull_min_found_ratio);
+  y.Read(p + "cull_min_observation_score", &m->cull_min_observation_score);
+  y.Read(p + "cull_keyframe_span", &m->cull_keyframe_span);
+  y.Read(p + "keyframe_culling", &m->keyframe_culling);
+  y.Read(p + "redundant_ratio", &m->redundant_ratio);
+  y.Read(p + "redundant_min_observers", &m->redundant_min_observers);
+  y.Read(p + "redundant_max_depth", &m->redundant_max_depth);
+  y.Read(p + "local_ba", &m->local_ba);
+  const std::string b = "slam.local_ba.";
+  y.Read(b + "max_local_keyframes", &m->ba.max_local_keyframes);
+  y.Read(b + "iterations_first", &m->ba.iterations_first);
+  y.Read(b + "iterations_second", &m->ba.iterations_second);
+  y.Read(b + "chi2_2d", &m->ba.chi2_2d);
+  y.Read(b + "chi2_3d", &m->ba.chi2_3d);
+  y.Read(b + "use_depth_priors", &m->ba.use_depth_priors);
+  y.Read(b + "num_threads", &m->ba.num_threads);
+}
+
+void ReadMatcher(const YamlReader& y, slam::MatcherOptions* m) {
+  const std::string p = "slam.matcher.";
+  y.Read(p + "max_distance", &m->max_distance);
+  y.Read(p + "max_distance_strict", &m->max_distance_strict);
+  y.Read(p + "ratio_unguided", &m->ratio_unguided);
+  y.Read(p + "ratio_projection", &m->ratio_projection);
+  y.Read(p + "check_orientation", &m->check_orientation);
+  y.Read(p + "orientation_bins", &m->orientation_bins);
+  y.Read(p + "projection_radius_px", &m->projection_radius_px);
+  y.Read(p + "local_map_radius_px", &m->local_map_radius_px);
+  y.Read(p + "local_map_radius_oblique_px", &m->local_map_radius_oblique_px);
+  y.Read(p + "oblique_view_cos", &m->oblique_view_cos);
+  y.Read(p + "epipolar_chi2", &m->epipolar_chi2);
+}
+
+void ReadDepthNoise(const YamlReader& y, slam::DepthNoiseOptions* n) {
+  const std::string p = "slam.depth_noise.";
+  y.Read(p + "sensor_quadratic", &n->sensor_quadratic);
+  y.Read(p + "sensor_min_sigma", &n->sensor_min_sigma);
+  y.Read(p + "predicted_relative", &n->predicted_relative);
+  y.Read(p + "predicted_min_sigma", &n->predicted_min_sigma);
+}
+
+}  // namespace
+
+void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options) {
+  yaml.Read("slam.threaded", &options->threaded);
+  int capacity = static_cast<int>(options->keyframe_queue_capacity);
+  if (yaml.Read("slam.keyframe_queue_capacity", &capacity)) {
+    if (capacity < 1) throw ConfigError("slam.keyframe_queue_capacity", "must be >= 1");
+    options->keyframe_queue_capacity = static_cast<std::size_t>(capacity);
+  }
+  yaml.Read("slam.pyramid_scale_factor", &options->pyramid_scale_factor);
+  yaml.Read("slam.pyramid_levels", &options->pyramid_levels);
+  yaml.Read("slam.grid_cell_px", &options->grid_cell_px);
+  ReadTracking(yaml, &options->tracking);
+  ReadMapping(yaml, &options->mapping);
+  ReadMatcher(yaml, &options->matcher);
+  ReadDepthNoise(yaml, &options->depth_noise);
+  options->Check();
+}
+
+}  // namespace dropd::app

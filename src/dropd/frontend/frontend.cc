@@ -1,0 +1,193 @@
+#include "dropd/frontend/frontend.h"
+
+#include <spdlog/spdlog.h>
+#include <opencv2/imgproc.hpp>
+
+#include <future>
+#include <utility>
+#include <vector>
+
+#include "dropd/core/errors.h"
+#include "dropd/core/stopwatch.h"
+
+namespace dropd::frontend {
+
+struct Frontend::ModuleOutputs {
+  cv::Mat depth;
+  std::string depth_error;
+  double depth_ms = 0.0;
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;
+  double keypoints_ms = 0.0;
+  double descriptors_ms = 0.0;
+  cv::Mat mask;  // dilated dynamic mask; empty when segmentation did not run or failed
+  std::string segmentation_error;
+  double segmentation_ms = 0.0;
+};
+
+void Frontend::Options::Check() const {
+  if (num_threads < 0) throw ConfigError("frontend.num_threads", "must be >= 0");
+  if (feature_budget < 1) throw ConfigError("keypoints.budget", "must be >= 1");
+  depth_lookup.Check();
+  descriptor.Check();
+}
+
+Frontend::Frontend(const PinholeCamera& camera, std::unique_ptr<perception::DepthEstimator> depth,
+                   std::unique_ptr<perception::KeypointDetector> detector,
+                   std::unique_ptr<perception::InstanceSegmenter> segmenter,
+                   const perception::DynamicMaskFilterOptions& mask_options, const Options& options)
+    : camera_(camera),
+      depth_(std::move(depth)),
+      detector_(std::move(detector)),
+      segmenter_(std::move(segmenter)),
+      mask_filter_(mask_options),
+      extractor_(options.descriptor),
+      sampler_(options.depth_lookup),
+      options_(options) {
+  options_.Check();
+  camera_.Check();
+  if (!depth_) throw ConfigError("depth.model", "the front end needs a depth estimator");
+  if (!detector_)
+    throw ConfigError("keypoints.detector", "the front end needs a keypoint detector");
+  pool_ = std::make_unique<ThreadPool>(options_.num_threads);
+  spdlog::info("front end: depth '{}'{}, keypoints '{}' (budget {}), segmentation '{}', {} threads",
+               depth_->Name(), depth_->IsSensor() ? " (sensor)" : "", detector_->Name(),
+               options_.feature_budget, segmenter_ ? segmenter_->Name() : "none",
+               options_.num_threads);
+  if (!segmenter_) spdlog::warn("front end: no segmenter, keypoints on dynamic objects are kept");
+}
+
+Frontend::~Frontend() = default;
+
+void Frontend::RunModules(const io::InputFrame& frame, const cv::Mat& gray, ModuleOutputs* out) {
+  // Each task writes its own fields of *out; nothing else is shared.
+  const auto depth_task = [&] {
+    const Stopwatch watch;
+    try {
+      out->depth = depth_->Estimate(frame);
+    } catch (const std::exception& e) {
+      out->depth_error = e.what();
+    }
+    out->depth_ms = watch.ElapsedMs();
+  };
+  const auto segmentation_task = [&] {
+    const Stopwatch watch;
+    try {
+      out->mask = mask_filter_.BuildMask(segmenter_->Segment(frame), frame.image.size());
+    } catch (const std::exception& e) {
+      out->segmentation_error = e.what();
+      out->mask.release();
+    }
+    out->segmentation_ms = watch.ElapsedMs();
+  };
+  const auto keypoint_task = [&] {
+    const Stopwatch watch;
+    out->keypoints = detector_->Detect(gray, options_.feature_budget);
+    out->keypoints_ms = watch.ElapsedMs();
+    const Stopwatch describe;
+    out->descriptors = extractor_.Compute(gray, &out->keypoints);
+    out->descriptors_ms = describe.ElapsedMs();
+  };
+  // Submission order is the execution order in sequential mode.
+  std::vector<std::future<void>> running;
+  if (segmenter_) running.push_back(pool_->Submit(segmentation_task));
+  running.push_back(pool_->Submit(depth_task));
+  running.push_back(pool_->Submit(keypoint_task));
+  for (auto& f : running) f.wait();  // every task must finish before *out or the frame go away
+  for (auto& f : running) f.get();   // rethrows a keypoint failure, which is not recoverable
+}
+
+void Frontend::Fuse(ModuleOutputs&& m, FeatureFrame* out) const {
+  const std::size_t n = m.keypoints.size();
+  out->num_detected = static_cast<int>(n);
+  const std::vector<bool> keep =
+      m.mask.empty() ? std::vector<bool>(n, true) : mask_filter_.Keep(m.keypoints, m.mask);
+  out->keypoints.reserve(n);
+  out->undistorted.reserve(n);
+  out->depths.reserve(n);
+  out->points_cam.reserve(n);
+  std::vector<int> rows;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!keep[i]) {
+      ++out->num_removed_dynamic;
+      continue;
+    }
+    const cv::KeyPoint& kp = m.keypoints[i];
+    const Vec2d undistorted = camera_.UndistortPixel(Vec2d(kp.pt.x, kp.pt.y));
+    const double depth = sampler_.Sample(m.depth, kp.pt);
+    out->keypoints.push_back(kp);
+    out->undistorted.push_back(undistorted);
+    out->depths.push_back(depth);
+    out->points_cam.push_back(depth > 0.0 ? camera_.BackprojectUndistorted(undistorted, depth)
+                                          : Vec3d::Zero());
+    if (depth <= 0.0) ++out->num_without_depth;
+    rows.push_back(static_cast<int>(i));
+  }
+  out->descriptors.create(static_cast<int>(rows.size()),
+                          perception::OrbDescriptorExtractor::kDescriptorBytes, CV_8UC1);
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    m.descriptors.row(rows[r]).copyTo(out->descriptors.row(static_cast<int>(r)));
+  if (options_.keep_depth_map) out->depth_map = std::move(m.depth);
+  out->dynamic_mask = std::move(m.mask);
+}
+
+FeatureFrame Frontend::Process(const io::InputFrame& frame) {
+  const Stopwatch total;
+  FeatureFrame out;
+  out.index = frame.index;
+  out.timestamp = frame.timestamp;
+  out.depth_is_sensor = depth_->IsSensor();
+  out.depth_source = depth_->Name();
+  if (!frame.ok()) {
+    out.error = frame.error.empty() ? "empty image" : frame.error;
+    spdlog::warn("frame {}: not processed: {}", frame.index, out.error);
+    return out;
+  }
+  if (frame.image.cols != camera_.width() || frame.image.rows != camera_.height()) {
+    throw InputError(frame.image_path, "image is " + std::to_string(frame.image.cols) + "x" +
+                                           std::to_string(frame.image.rows) +
+                                           " but the camera is " + std::to_string(camera_.width()) +
+                                           "x" + std::to_string(camera_.height()));
+  }
+  cv::Mat gray;
+  if (frame.image.type() == CV_8UC3) {
+    cv::cvtColor(frame.image, gray, cv::COLOR_BGR2GRAY);
+  } else if (frame.image.type() == CV_8UC1) {
+    gray = frame.image;
+  } else {
+    throw InputError(frame.image_path, "the front end needs an 8-bit BGR or grayscale image");
+  }
+
+  ModuleOutputs modules;
+  RunModules(frame, gray, &modules);
+  if (!modules.depth_error.empty()) {
+    spdlog::warn("frame {}: depth failed, keypoints keep depth 0: {}", frame.index,
+                 modules.depth_error);
+  } else if (!modules.depth.empty() &&
+             (modules.depth.type() != CV_32FC1 || modules.depth.size() != frame.image.size())) {
+    spdlog::warn("frame {}: depth map from '{}' is not CV_32FC1 at image size; ignored",
+                 frame.index, depth_->Name());
+    modules.depth.release();
+  }
+  if (!modules.segmentation_error.empty()) {
+    spdlog::warn("frame {}: segmentation failed, all keypoints kept: {}", frame.index,
+                 modules.segmentation_error);
+  }
+  out.timings_ms["depth"] = modules.depth_ms;
+  out.timings_ms["keypoints"] = modules.keypoints_ms;
+  out.timings_ms["descriptors"] = modules.descriptors_ms;
+  if (segmenter_) out.timings_ms["segmentation"] = modules.segmentation_ms;
+
+  const Stopwatch fusion;
+  Fuse(std::move(modules), &out);
+  if (options_.keep_gray) out.gray = gray.data == frame.image.data ? gray.clone() : gray;
+  if (options_.keep_color && frame.image.type() == CV_8UC3) out.color = frame.image.clone();
+  out.timings_ms["fusion"] = fusion.ElapsedMs();
+  out.timings_ms["total"] = total.ElapsedMs();
+  spdlog::debug("frame {}: {} keypoints, {} dynamic removed, {} without depth, {:.1f} ms",
+                frame.index, out.size(), out.num_removed_dynamic, out.num_without_depth,
+                out.timings_ms["total"]);
+  return out;
+}
+
+}  // namespace dropd::frontend

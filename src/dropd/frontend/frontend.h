@@ -1,0 +1,82 @@
+#pragma once
+
+// The DropD front end (paper Sec. "Front end"): for each RGB frame it runs the three pretrained
+// modules concurrently (metric depth, keypoints + 256-bit ORB descriptors, instance segmentation),
+// removes keypoints inside the dilated mask of dynamic instances, reads each remaining keypoint's
+// depth at its raw pixel, undistorts it and backprojects those with valid depth to metric 3D points
+// in the camera frame. The result, a FeatureFrame, is all the RGB-D back end sees.
+//
+// Missing module outputs degrade gracefully instead of failing the frame: without a segmenter, or
+// when segmentation fails, all keypoints are kept (and that is logged); without valid depth the
+// keypoints are kept with depth 0 (monocular constraints only); a frame the reader could not
+// decode yields a FeatureFrame with `error` set. With num_threads == 0 every module runs on the
+// calling thread in a fixed order: the deterministic sequential mode tests use; the modules are
+// independent, so threaded runs give the same output.
+
+#include <memory>
+#include <string>
+
+#include "dropd/core/pinhole_camera.h"
+#include "dropd/core/thread_pool.h"
+#include "dropd/frontend/depth_sampler.h"
+#include "dropd/frontend/feature_frame.h"
+#include "dropd/io/input_frame.h"
+#include "dropd/perception/depth_estimator.h"
+#include "dropd/perception/dynamic_mask_filter.h"
+#include "dropd/perception/instance_segmenter.h"
+#include "dropd/perception/keypoint_detector.h"
+#include "dropd/perception/orb_descriptor_extractor.h"
+
+namespace dropd::frontend {
+
+class Frontend {
+ public:
+  struct Options {
+    // Worker threads running the modules; 0 = sequential deterministic mode. 3 lets all three
+    // modules overlap; on 2 cores 2 is as fast and keeps one core's worth of slack.
+    int num_threads = 2;
+    int feature_budget = 1000;   // keypoints detected per frame (paper: 1000 / 2000 / 3000)
+    bool keep_gray = true;       // FeatureFrame::gray (relocalisation, visualisation)
+    bool keep_color = false;     // FeatureFrame::color (map point colours, reports)
+    bool keep_depth_map = true;  // FeatureFrame::depth_map (scale estimation, reports)
+    DepthSampler::Options depth_lookup;
+    perception::OrbDescriptorExtractor::Options descriptor;
+
+    void Check() const;  // ConfigError "frontend.*"
+  };
+
+  // depth and detector are required; segmenter may be null (no dynamic filtering). The camera must
+  // describe the images' raw pixel grid. Throws ConfigError.
+  Frontend(const PinholeCamera& camera, std::unique_ptr<perception::DepthEstimator> depth,
+           std::unique_ptr<perception::KeypointDetector> detector,
+           std::unique_ptr<perception::InstanceSegmenter> segmenter,
+           const perception::DynamicMaskFilterOptions& mask_options, const Options& options);
+  ~Frontend();
+  Frontend(const Frontend&) = delete;
+  Frontend& operator=(const Frontend&) = delete;
+
+  // Not reentrant: frames are processed one at a time (modules keep per-frame scratch state).
+  // Throws InputError when the image size differs from the camera's.
+  FeatureFrame Process(const io::InputFrame& frame);
+
+  const PinholeCamera& camera() const { return camera_; }
+  const Options& options() const { return options_; }
+  bool has_segmenter() const { return segmenter_ != nullptr; }
+
+ private:
+  struct ModuleOutputs;
+  void RunModules(const io::InputFrame& frame, const cv::Mat& gray, ModuleOutputs* out);
+  void Fuse(ModuleOutputs&& modules, FeatureFrame* frame) const;
+
+  PinholeCamera camera_;
+  std::unique_ptr<perception::DepthEstimator> depth_;
+  std::unique_ptr<perception::KeypointDetector> detector_;
+  std::unique_ptr<perception::InstanceSegmenter> segmenter_;
+  perception::DynamicMaskFilter mask_filter_;
+  perception::OrbDescriptorExtractor extractor_;
+  DepthSampler sampler_;
+  Options options_;
+  std::unique_ptr<ThreadPool> pool_;
+};
+
+}  // namespace dropd::frontend

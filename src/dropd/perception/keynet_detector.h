@@ -1,0 +1,99 @@
+#pragma once
+
+// Key.Net keypoints over an image pyramid (the paper uses five levels), ready for ORB description.
+// Each level's Key.Net score map gives candidates by non-maximum suppression (local maxima of a
+// window, above a threshold, away from the border); the budget is split over levels by area (as
+// Key.Net's own extractor does), each level's share is spread uniformly over the image, and the
+// kept keypoints get the intensity-centroid orientation of their level.
+//
+// Cost: the network's internal 3-level pyramid uses factor 1.2. When the detector's scale factor is
+// 1.2^m (1.2, 1.44, ...), pyramid level k is internal level m*k of the base image, so the learnable
+// block runs once per image of a single 1.2 chain and its features are shared between levels
+// (identical results, about half the work of running the network per level).
+// Not thread-safe: one detector serves one thread (it keeps scratch memory between frames).
+
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dropd/perception/keynet_model.h"
+#include "dropd/perception/keypoint_detector.h"
+#include "dropd/perception/keypoint_selection.h"
+
+namespace dropd::perception {
+
+class KeyNetDetector : public KeypointDetector {
+ public:
+  struct Options {
+    std::filesystem::path model_path;  // empty: <DROPD_MODELS>/keynet/keynet_pytorch.pth
+    int num_levels = 5;                // pyramid levels (the paper's five)
+    // Speed trade-off: level 0 is the image downscaled by this factor (area averaging). 1 is the
+    // paper's full-resolution pyramid; 2 costs about a quarter, keypoints are then localised to
+    // ~2 px and the coarsest level is 2x coarser. Keypoint sizes carry the true scale, so ORB
+    // descriptors are still computed at the right level; octave 0 then means scale base_scale.
+    double base_scale = 1.0;
+    double scale_factor = 1.2;  // between levels; 1.2^m shares network features
+    // Side of the non-maximum suppression window, odd, level px. Key.Net score maps are smooth
+    // (4 stacked 5x5 layers): 3 is needed for ~2000 maxima per 640x480 frame over 5 levels.
+    int nms_size = 3;
+    int border_px = 16;            // no keypoints this close to a level's border (ORB patch)
+    float score_threshold = 0.0f;  // candidates need a score above this (Key.Net: > 0)
+    // ... and this much above the network's flat-image response (KeyNetModel::FlatResponse):
+    // textureless regions sit exactly on that floor, where every pixel ties as a "maximum".
+    float min_score_above_flat = 1.0f;
+    double level_budget_exponent = 2.0;  // level share ~ scale^-exponent (2 = by area)
+    int num_threads = 1;  // convolution row stripes (the front end parallelises modules)
+    ConvIsa isa = ConvIsa::kAuto;
+    KeypointSelectionOptions selection;
+
+    void Check() const;  // ConfigError "keypoints.keynet.*"
+  };
+
+  // Loads the weights; throws ModelError / ConfigError.
+  explicit KeyNetDetector(const Options& options);
+
+  std::vector<cv::KeyPoint> Detect(const cv::Mat& gray, int budget) override;
+  std::string Name() const override { return "keynet"; }
+
+  // Score map of every pyramid level (level 0 first) and the level images they belong to
+  // (CV_32FC1 in [0, 1]), for inspection and tests.
+  struct Pyramid {
+    std::vector<cv::Mat> images;
+    std::vector<cv::Mat> scores;
+    std::vector<double> scales;  // nominal scale_factor^k
+  };
+  Pyramid ComputePyramid(const cv::Mat& gray) const;
+
+  const Options& options() const { return options_; }
+  const KeyNetModel& model() const { return *model_; }
+  // Whether levels share the network's features (scale_factor is a power of 1.2).
+  bool shares_features() const { return chain_step_ > 0; }
+
+ private:
+  // visit(level, level image, score map, nominal scale) for each usable level, level 0 first; the
+  // score view is valid during the call, the level image until the next frame.
+  using LevelVisitor = std::function<void(int, const cv::Mat&, const cv::Mat&, double)>;
+  void ForEachLevel(const cv::Mat& gray, const LevelVisitor& visit) const;
+  void SharedLevels(const LevelVisitor& visit) const;
+  void IndependentLevels(const LevelVisitor& visit) const;
+  bool LevelUsable(cv::Size size) const;
+  std::vector<cv::KeyPoint> Candidates(const cv::Mat& score, int level, double scale,
+                                       cv::Size full_size) const;
+
+  static constexpr int kFeatureSlots = KeyNetWeights::kNumInternalLevels;
+
+  Options options_;
+  std::unique_ptr<KeyNetModel> model_;
+  // Reused across frames (allocation dominates otherwise); a detector is used by one thread.
+  mutable std::array<KeyNetTensor, kFeatureSlots> feature_ring_;
+  mutable KeyNetWorkspace workspace_;
+  mutable std::vector<cv::Mat> chain_;  // level (or 1.2 chain) images, CV_32FC1
+  mutable ScratchImage local_max_;
+  mutable cv::Mat base_;  // the downscaled input when base_scale > 1
+  int chain_step_ = 0;    // m with scale_factor = 1.2^m, 0 if it is not a power
+};
+
+}  // namespace dropd::perception

@@ -1,0 +1,38 @@
+#pragma once
+
+// A DepthEstimator that emulates a depth network (or sensor) from the exact depth of a synthetic
+// sequence: it applies a DepthErrorModel to InputFrame::depth. The error of frame i depends only on
+// (seed, i), so runs are reproducible and frames may be estimated in any order.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "dropd/perception/depth_estimator.h"
+#include "dropd/sim/depth_error_model.h"
+
+namespace dropd::sim {
+
+class SimulatedDepthEstimator : public perception::DepthEstimator {
+ public:
+  // `name` appears in logs and reports (e.g. "simulated:dav2").
+  SimulatedDepthEstimator(std::string name, const DepthErrorModel::Options& options,
+                          std::uint64_t seed);
+
+  // InputError if the frame has no ground-truth depth or its size differs from the image's.
+  cv::Mat Estimate(const io::InputFrame& frame) override;
+  std::string Name() const override { return name_; }
+  bool IsSensor() const override { return model_.options().sensor; }
+
+  const DepthErrorModel& model() const { return model_; }
+
+ private:
+  std::string name_;
+  DepthErrorModel model_;
+};
+
+// `preset` is a DepthErrorModel preset name ("dav2", ...; empty = "dav2"). ConfigError if unknown.
+std::unique_ptr<perception::DepthEstimator> MakeSimulatedDepthEstimator(const std::string& preset,
+                                                                        std::uint64_t seed);
+
+}  // namespace dropd::sim

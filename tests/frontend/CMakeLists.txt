@@ -1,0 +1,6 @@
+dropd_add_test_suite(dropd_frontend_tests
+  SOURCES
+    depth_sampler_test.cc
+    frontend_test.cc
+  LIBS
+    dropd::frontend)

@@ -1,0 +1,244 @@
+// Frontend fusion logic with fake modules whose answers are known: mask filtering, depth lookup
+// and backprojection, degradation when modules fail, and sequential == threaded output.
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <stdexcept>
+
+#include "dropd/core/camera_presets.h"
+#include "dropd/core/errors.h"
+#include "dropd/frontend/frontend.h"
+#include "dropd/perception/orb_detector.h"
+
+namespace dropd::frontend {
+namespace {
+
+using perception::Instance;
+
+// Depth map from a function of the pixel; can fail on demand.
+class FakeDepth : public perception::DepthEstimator {
+ public:
+  explicit FakeDepth(std::function<float(int, int)> depth, bool fail = false)
+      : depth_(std::move(depth)), fail_(fail) {}
+  cv::Mat Estimate(const io::InputFrame& frame) override {
+    if (fail_) throw ModelError("fake", "depth network exploded");
+    cv::Mat d(frame.image.size(), CV_32FC1);
+    for (int v = 0; v < d.rows; ++v) {
+      for (int u = 0; u < d.cols; ++u) d.at<float>(v, u) = depth_(u, v);
+    }
+    return d;
+  }
+  std::string Name() const override { return "fake_depth"; }
+  bool IsSensor() const override { return true; }
+
+ private:
+  std::function<float(int, int)> depth_;
+  bool fail_;
+};
+
+// One person whose mask is a rectangle.
+class FakeSegmenter : public perception::InstanceSegmenter {
+ public:
+  FakeSegmenter(cv::Rect person, bool fail) : person_(person), fail_(fail) {}
+  std::vector<Instance> Segment(const io::InputFrame& frame) override {
+    if (fail_) throw std::runtime_error("segmenter exploded");
+    Instance person;
+    person.class_id = 0;
+    person.score = 0.9f;
+    person.box = person_;
+    person.mask = cv::Mat::zeros(frame.image.size(), CV_8UC1);
+    person.mask(person_).setTo(255);
+    Instance chair;  // a static class: must not mask anything
+    chair.class_id = 56;
+    chair.score = 0.9f;
+    chair.box = cv::Rect(0, 0, 100, 100);
+    chair.mask = cv::Mat(frame.image.size(), CV_8UC1, cv::Scalar(0));
+    chair.mask(cv::Rect(0, 0, 100, 100)).setTo(255);
+    return {person, chair};
+  }
+  std::string Name() const override { return "fake_seg"; }
+
+ private:
+  cv::Rect person_;
+  bool fail_;
+};
+
+// A regular grid of keypoints at integer pixels, level 0, budget respected.
+class GridDetector : public perception::KeypointDetector {
+ public:
+  std::vector<cv::KeyPoint> Detect(const cv::Mat& gray, int budget) override {
+    std::vector<cv::KeyPoint> kps;
+    for (int y = 24; y < gray.rows - 24; y += 12) {
+      for (int x = 24; x < gray.cols - 24; x += 12) {
+        if (static_cast<int>(kps.size()) < budget) kps.emplace_back(x, y, 31.0f, 0.0f, 1.0f, 0);
+      }
+    }
+    return kps;
+  }
+  std::string Name() const override { return "grid"; }
+};
+
+PinholeCamera Fr1Camera() { return CameraPreset("tum_fr1"); }
+
+io::InputFrame TexturedFrame(cv::Size size) {
+  io::InputFrame frame;
+  frame.index = 7;
+  frame.timestamp = 1305031102.175304;
+  frame.image = cv::Mat(size, CV_8UC3);
+  cv::RNG(11).fill(frame.image, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(frame.image, frame.image, cv::Size(5, 5), 1.5);
+  return frame;
+}
+
+struct Setup {
+  bool with_segmenter = true;
+  bool segmenter_fails = false;
+  bool depth_fails = false;
+  int threads = 0;
+  bool orb = false;
+};
+
+const cv::Rect kPerson(200, 150, 100, 120);
+
+std::unique_ptr<Frontend> MakeFrontend(const Setup& s) {
+  Frontend::Options options;
+  options.num_threads = s.threads;
+  options.feature_budget = 2000;
+  std::unique_ptr<perception::KeypointDetector> detector;
+  if (s.orb) {
+    detector = std::make_unique<perception::OrbDetector>(perception::OrbDetector::Options{});
+  } else {
+    detector = std::make_unique<GridDetector>();
+  }
+  auto depth = std::make_unique<FakeDepth>(
+      [](int u, int v) { return 1.0f + 0.002f * u + 0.001f * v; }, s.depth_fails);
+  std::unique_ptr<perception::InstanceSegmenter> seg;
+  if (s.with_segmenter) seg = std::make_unique<FakeSegmenter>(kPerson, s.segmenter_fails);
+  perception::DynamicMaskFilterOptions mask;
+  mask.dilation_radius_px = 15;
+  return std::make_unique<Frontend>(Fr1Camera(), std::move(depth), std::move(detector),
+                                    std::move(seg), mask, options);
+}
+
+double DistanceToRect(const cv::Point2f& p, const cv::Rect& r) {
+  const double dx = std::max({static_cast<double>(r.x) - p.x, 0.0, p.x - (r.x + r.width - 1.0)});
+  const double dy = std::max({static_cast<double>(r.y) - p.y, 0.0, p.y - (r.y + r.height - 1.0)});
+  return std::hypot(dx, dy);
+}
+
+TEST(FrontendTest, KeypointsInsideTheDilatedMaskAreRemoved) {
+  auto frontend = MakeFrontend({});
+  const io::InputFrame frame = TexturedFrame({640, 480});
+  const FeatureFrame out = frontend->Process(frame);
+  ASSERT_TRUE(out.ok()) << out.error;
+  const std::vector<cv::KeyPoint> all = GridDetector().Detect(cv::Mat(480, 640, CV_8UC1), 2000);
+  int expected_removed = 0;
+  for (const cv::KeyPoint& kp : all)
+    expected_removed += DistanceToRect(kp.pt, kPerson) <= 15.0 ? 1 : 0;
+  EXPECT_GT(expected_removed, 100);
+  EXPECT_EQ(out.num_detected, static_cast<int>(all.size()));
+  EXPECT_EQ(out.num_removed_dynamic, expected_removed);
+  EXPECT_EQ(out.size(), all.size() - static_cast<std::size_t>(expected_removed));
+  for (const cv::KeyPoint& kp : out.keypoints)
+    EXPECT_GT(DistanceToRect(kp.pt, kPerson), 15.0) << kp.pt;
+  ASSERT_FALSE(out.dynamic_mask.empty());
+  EXPECT_EQ(out.dynamic_mask.at<uchar>(10, 10), 0);  // the chair is static
+  EXPECT_EQ(out.dynamic_mask.at<uchar>(kPerson.y - 14, kPerson.x + 10), 255);  // dilated edge
+}
+
+TEST(FrontendTest, DepthLookupAndBackprojectionGiveKnownPoints) {
+  auto frontend = MakeFrontend({.with_segmenter = false});
+  const FeatureFrame out = frontend->Process(TexturedFrame({640, 480}));
+  ASSERT_TRUE(out.ok());
+  ASSERT_GT(out.size(), 1000u);
+  EXPECT_EQ(out.num_without_depth, 0);
+  EXPECT_TRUE(out.depth_is_sensor);
+  EXPECT_EQ(out.depth_source, "fake_depth");
+  const PinholeCamera camera = Fr1Camera();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const cv::Point2f& pt = out.keypoints[i].pt;
+    const double expected_depth = 1.0f + 0.002f * pt.x + 0.001f * pt.y;  // integer pixels
+    ASSERT_NEAR(out.depths[i], expected_depth, 1e-6);
+    const Vec3d& p = out.points_cam[i];
+    EXPECT_NEAR(p.z(), expected_depth, 1e-9);
+    // Independent of the backprojection code: projecting P through the distortion model must
+    // land on the raw pixel the keypoint was detected at.
+    const auto raw = camera.Project(p);
+    ASSERT_TRUE(raw.has_value());
+    EXPECT_NEAR(raw->x(), pt.x, 1e-6);
+    EXPECT_NEAR(raw->y(), pt.y, 1e-6);
+    // And P = d K^-1 [u_undistorted 1].
+    EXPECT_NEAR(p.x(), expected_depth * (out.undistorted[i].x() - camera.cx()) / camera.fx(), 1e-9);
+    EXPECT_NEAR(p.y(), expected_depth * (out.undistorted[i].y() - camera.cy()) / camera.fy(), 1e-9);
+  }
+  EXPECT_EQ(out.descriptors.rows, static_cast<int>(out.size()));
+  EXPECT_EQ(out.descriptors.cols, 32);
+  EXPECT_EQ(out.depth_map.type(), CV_32FC1);
+  EXPECT_FALSE(out.gray.empty());
+  EXPECT_TRUE(out.color.empty());
+  for (const char* key : {"depth", "keypoints", "descriptors", "fusion", "total"}) {
+    EXPECT_TRUE(out.timings_ms.count(key)) << key;
+  }
+  EXPECT_EQ(out.timings_ms.count("segmentation"), 0u);
+}
+
+TEST(FrontendTest, SequentialAndThreadedModesGiveIdenticalOutput) {
+  const io::InputFrame frame = TexturedFrame({640, 480});
+  const FeatureFrame a = MakeFrontend({.threads = 0, .orb = true})->Process(frame);
+  const FeatureFrame b = MakeFrontend({.threads = 2, .orb = true})->Process(frame);
+  const FeatureFrame c = MakeFrontend({.threads = 3, .orb = true})->Process(frame);
+  ASSERT_GT(a.size(), 500u);
+  for (const FeatureFrame* other : {&b, &c}) {
+    ASSERT_EQ(other->size(), a.size());
+    EXPECT_EQ(other->num_removed_dynamic, a.num_removed_dynamic);
+    EXPECT_EQ(cv::norm(other->descriptors, a.descriptors, cv::NORM_HAMMING), 0.0);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(other->keypoints[i].pt, a.keypoints[i].pt);
+      ASSERT_EQ(other->keypoints[i].angle, a.keypoints[i].angle);
+      ASSERT_EQ(other->depths[i], a.depths[i]);
+      ASSERT_EQ(other->points_cam[i], a.points_cam[i]);
+    }
+  }
+}
+
+TEST(FrontendTest, DegradesGracefullyWhenModulesFail) {
+  const io::InputFrame frame = TexturedFrame({640, 480});
+  const std::size_t all = GridDetector().Detect(cv::Mat(480, 640, CV_8UC1), 2000).size();
+  const FeatureFrame no_seg = MakeFrontend({.with_segmenter = false})->Process(frame);
+  EXPECT_EQ(no_seg.size(), all);
+  EXPECT_TRUE(no_seg.dynamic_mask.empty());
+  const FeatureFrame failed_seg = MakeFrontend({.segmenter_fails = true})->Process(frame);
+  EXPECT_TRUE(failed_seg.ok());
+  EXPECT_EQ(failed_seg.size(), all);
+  EXPECT_EQ(failed_seg.num_removed_dynamic, 0);
+  const FeatureFrame failed_depth =
+      MakeFrontend({.depth_fails = true, .threads = 2})->Process(frame);
+  EXPECT_TRUE(failed_depth.ok());
+  EXPECT_EQ(failed_depth.num_without_depth, static_cast<int>(failed_depth.size()));
+  for (const double d : failed_depth.depths) EXPECT_EQ(d, 0.0);
+  EXPECT_TRUE(failed_depth.depth_map.empty());
+  io::InputFrame broken;
+  broken.index = 3;
+  broken.error = "cannot decode rgb/3.png";
+  const FeatureFrame lost = MakeFrontend({})->Process(broken);
+  EXPECT_FALSE(lost.ok());
+  EXPECT_EQ(lost.error, "cannot decode rgb/3.png");
+  EXPECT_EQ(lost.index, 3u);
+  EXPECT_EQ(lost.size(), 0u);
+}
+
+TEST(FrontendTest, RejectsMismatchedImagesAndMissingModules) {
+  auto frontend = MakeFrontend({});
+  EXPECT_THROW(frontend->Process(TexturedFrame({320, 240})), InputError);
+  Frontend::Options options;
+  EXPECT_THROW(
+      Frontend(Fr1Camera(), nullptr, std::make_unique<GridDetector>(), nullptr, {}, options),
+      ConfigError);
+  options.feature_budget = 0;
+  EXPECT_THROW(options.Check(), ConfigError);
+}
+
+}  // namespace
+}  // namespace dropd::frontend
