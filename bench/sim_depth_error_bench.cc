@@ -1,6 +1,7 @@
 // Statistics that the simulated depth presets actually produce on rendered static_room depth
 // (docs/benchmarks.md, "Simulator"): per-frame scale (median predicted / true) CV and median, its
-// lag-1 autocorrelation, per-frame RMSE raw and after per-frame median scaling, AbsRel, RMSE CV.
+// lag-1 autocorrelation, per-frame RMSE and AbsRel raw and after per-frame median scaling,
+// RMSE CV.
 //
 //   sim_depth_error_bench [--frames 1000] [--size 160x120]
 
@@ -19,7 +20,7 @@
 namespace {
 
 struct FrameError {
-  double scale, rmse, rmse_aligned, abs_rel;
+  double scale, rmse, rmse_aligned, abs_rel, abs_rel_aligned;
 };
 
 FrameError Measure(const cv::Mat& pred, const cv::Mat& truth) {
@@ -29,8 +30,8 @@ FrameError Measure(const cv::Mat& pred, const cv::Mat& truth) {
       ratios.push_back(pred.at<float>(i) / truth.at<float>(i));
     }
   }
-  FrameError e{dropd::stats::Median(ratios), 0.0, 0.0, 0.0};
-  double sum = 0.0, sum_aligned = 0.0, rel = 0.0;
+  FrameError e{dropd::stats::Median(ratios), 0.0, 0.0, 0.0, 0.0};
+  double sum = 0.0, sum_aligned = 0.0, rel = 0.0, rel_aligned = 0.0;
   int n = 0;
   for (int i = 0; i < static_cast<int>(truth.total()); ++i) {
     const double p = pred.at<float>(i), z = truth.at<float>(i);
@@ -38,11 +39,13 @@ FrameError Measure(const cv::Mat& pred, const cv::Mat& truth) {
     sum += (p - z) * (p - z);
     sum_aligned += (p / e.scale - z) * (p / e.scale - z);
     rel += std::fabs(p - z) / z;
+    rel_aligned += std::fabs(p / e.scale - z) / z;
     ++n;
   }
   e.rmse = std::sqrt(sum / n);
   e.rmse_aligned = std::sqrt(sum_aligned / n);
   e.abs_rel = rel / n;
+  e.abs_rel_aligned = rel_aligned / n;
   return e;
 }
 
@@ -77,12 +80,12 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "| preset | cfg scale CV | scale CV | cfg median | median pred/true | sensor/pred | "
-      "lag-1 (cfg phi) | RMSE m | RMSE aligned m | AbsRel | RMSE CV |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "lag-1 (cfg phi) | RMSE m | RMSE aligned m | AbsRel | AbsRel aligned | RMSE CV |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& name : dropd::sim::DepthErrorModel::PresetNames()) {
     const dropd::sim::DepthErrorModel::Options o = dropd::sim::DepthErrorModel::Preset(name);
     const dropd::sim::DepthErrorModel model(o, 1);
-    std::vector<double> scales, logs, rmse, aligned, rel;
+    std::vector<double> scales, logs, rmse, aligned, rel, rel_aligned;
     for (int i = 0; i < s.num_frames; ++i) {
       const FrameError e = Measure(model.Apply(truth[i], i), truth[i]);
       scales.push_back(e.scale);
@@ -90,16 +93,18 @@ int main(int argc, char** argv) {
       rmse.push_back(e.rmse);
       aligned.push_back(e.rmse_aligned);
       rel.push_back(e.abs_rel);
+      rel_aligned.push_back(e.abs_rel_aligned);
     }
     const double median = dropd::stats::Median(scales);
     // Without scale variation the lag-1 autocorrelation is undefined.
     char lag[32] = "-";
     if (o.scale_cv > 0.0) std::snprintf(lag, sizeof(lag), "%.2f (%.2f)", Lag1(logs), o.scale_phi);
-    std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.3f | %.3f | %.3f | %.3f |\n",
-                name.c_str(), o.scale_cv, dropd::stats::CoefficientOfVariation(scales),
-                o.global_scale, median, 1.0 / median, lag, dropd::stats::Mean(rmse),
-                dropd::stats::Mean(aligned), dropd::stats::Mean(rel),
-                dropd::stats::CoefficientOfVariation(rmse));
+    std::printf(
+        "| %s | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+        name.c_str(), o.scale_cv, dropd::stats::CoefficientOfVariation(scales), o.global_scale,
+        median, 1.0 / median, lag, dropd::stats::Mean(rmse), dropd::stats::Mean(aligned),
+        dropd::stats::Mean(rel), dropd::stats::Mean(rel_aligned),
+        dropd::stats::CoefficientOfVariation(rmse));
   }
   return 0;
 }

@@ -118,13 +118,24 @@ TEST(GroundTruthTest, PersonPixelsLieOnThatPersonsSurface) {
 }
 
 TEST(GroundTruthTest, MotionBlurSmearsColourButKeepsTheFramesGeometry) {
-  Scenario s = SmallScenario("fast_motion", 320, 240, 30);
+  Scenario s = SmallScenario("fast_motion", 320, 240, 90);
   ASSERT_GT(s.render.blur_samples, 1) << "fast_motion blurs by default";
   Renderer::Options sharp_options = s.render;
   sharp_options.blur_samples = 1;
   Renderer blurred(s.camera, s.render);
   Renderer sharp(s.camera, sharp_options);
-  const int frame = 12;
+  // The fastest-turning frame of the first three seconds.
+  int frame = 0;
+  double fastest = 0.0;
+  for (int f = 0; f + 1 < s.num_frames; ++f) {
+    const double turn =
+        s.motion->PoseAt(s.FrameTime(f)).AngleTo(s.motion->PoseAt(s.FrameTime(f + 1)));
+    if (turn > fastest) {
+      fastest = turn;
+      frame = f;
+    }
+  }
+  ASSERT_GT(fastest * s.fps, 1.0) << "fast_motion turns faster than 1 rad/s at times";
   const RenderedFrame b = blurred.Render(s.scene, *s.motion, s.FrameTime(frame), 1.0 / s.fps, 0);
   const RenderedFrame a = sharp.Render(s.scene, *s.motion, s.FrameTime(frame), 1.0 / s.fps, 0);
   // Depth and ids belong to the frame's timestamp, as does the groundtruth pose.
@@ -139,14 +150,7 @@ TEST(GroundTruthTest, MotionBlurSmearsColourButKeepsTheFramesGeometry) {
     cv::meanStdDev(lap, mean, stddev);
     return stddev[0];
   };
-  EXPECT_LT(sharpness(b.image), 0.8 * sharpness(a.image));
-  double max_ang = 0, max_lin = 0, mean_ang = 0;
-  Scenario full = SmallScenario("fast_motion", 32, 24, 300);
-  for (int f = 0; f < 299; ++f) {
-    const Rigid3d p0 = full.motion->PoseAt(full.FrameTime(f)), p1 = full.motion->PoseAt(full.FrameTime(f + 1));
-    max_ang = std::max(max_ang, p0.AngleTo(p1) * 30); mean_ang += p0.AngleTo(p1) * 30 / 299; max_lin = std::max(max_lin, p0.DistanceTo(p1) * 30);
-  }
-  std::printf("DBG ang max %.2f mean %.2f rad/s lin max %.2f m/s\n", max_ang, mean_ang, max_lin);
+  EXPECT_LT(sharpness(b.image), 0.7 * sharpness(a.image));
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ int RunMain(const RunFlags& flags) {
   const RunResult run = RunSession(pipeline, config, hooks);
   progress.Finish();
   const nlohmann::json metrics = WriteRunOutputs(out_dir, run, pipeline, config);
+  if (flags.save_map) pipeline.slam().SaveMap(*flags.save_map);
   if (flags.json) {
     std::printf("%s\n", metrics.dump(2).c_str());
   } else {

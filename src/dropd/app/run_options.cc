@@ -51,6 +51,17 @@ RunConfig ResolveRunConfig(const RunFlags& f) {
     if (*f.max_frames < 0) throw ConfigError("run.max_frames", "--max-frames must be >= 0");
     c.max_frames = static_cast<std::size_t>(*f.max_frames);
   }
+  if (f.loop_closing) {
+    if (*f.loop_closing != "on" && *f.loop_closing != "off") {
+      throw ConfigError("slam.loop.enabled", "--loop-closing expects on|off, got '" + *f.loop_closing + "'");
+    }
+    c.slam.loop.enabled = *f.loop_closing == "on";
+  }
+  if (f.load_map) c.slam.load_map = *f.load_map;
+  if (f.localization) {
+    if (c.slam.load_map.empty()) throw ConfigError("slam.localization_only", "--localization needs --load-map");
+    c.slam.localization_only = true;
+  }
   if (f.sequential) {
     c.slam.threaded = false;
     c.frontend.num_threads = 0;

@@ -106,6 +106,24 @@ nlohmann::json BuildMetrics(const RunResult& run, Pipeline& pipeline, const RunC
                   {"culled_points", mapper.culled_points},
                   {"culled_keyframes", mapper.culled_keyframes},
                   {"fused_points", mapper.fused_points}};
+  slam::SlamSystem& slam = pipeline.slam();
+  if (slam::LoopCloser* loop = slam.loop_closer()) {
+    const auto s = loop->Stats();
+    nlohmann::json events = nlohmann::json::array();
+    for (const auto& e : s.loops) {
+      events.push_back({{"current_keyframe", e.current_keyframe}, {"loop_keyframe", e.loop_keyframe},
+                        {"inliers", e.inliers}, {"correction_m", e.correction_translation},
+                        {"correction_deg", e.correction_rotation_deg}, {"merged_maps", e.merged_maps},
+                        {"essential_graph_ms", e.essential_graph_ms}});
+    }
+    m["loop_closing"] = {{"queries", s.queries}, {"candidates_verified", s.candidates_verified},
+                         {"candidates_rejected", s.candidates_rejected}, {"loops", s.loops.size()},
+                         {"events", events}};
+  }
+  if (slam::Relocalizer* relocaliser = slam.relocalizer()) {
+    m["relocalisation"] = {{"attempts", relocaliser->attempts()}, {"successes", relocaliser->successes()}};
+  }
+  m["frames_outside_main_map"] = slam.FramesOutsideMainMap();
   m["depth_source"] = pipeline.depth_name();
   m["depth_is_sensor"] = pipeline.depth_is_sensor();
   if (evaluation.se3) {

@@ -97,6 +97,42 @@ void ReadDepthNoise(const YamlReader& y, slam::DepthNoiseOptions* n) {
   y.Read(p + "predicted_min_sigma", &n->predicted_min_sigma);
 }
 
+void ReadPlaceRecognition(const YamlReader& y, slam::SystemOptions* s) {
+  y.Read("slam.relocalisation", &s->relocalisation);
+  y.Read("slam.relocaliser.max_candidates", &s->relocaliser.max_candidates);
+  y.Read("slam.relocaliser.neighbourhood_keyframes", &s->relocaliser.neighbourhood_keyframes);
+  y.Read("slam.relocaliser.min_final_inliers", &s->relocaliser.verify.min_final_inliers);
+  auto& l = s->loop;
+  y.Read("slam.loop.enabled", &l.enabled);
+  y.Read("slam.loop.min_keyframes_in_map", &l.min_keyframes_in_map);
+  y.Read("slam.loop.min_keyframes_since_last_loop", &l.min_keyframes_since_last_loop);
+  y.Read("slam.loop.consistency_required", &l.consistency_required);
+  y.Read("slam.loop.max_candidates_verified", &l.max_candidates_verified);
+  y.Read("slam.loop.fuse_radius_px", &l.fuse_radius_px);
+  y.Read("slam.loop.global_ba", &l.global_ba);
+  y.Read("slam.loop.global_ba_iterations", &l.global_bundle_adjustment.iterations);
+  y.Read("slam.loop.verify.min_matches", &l.verify.min_matches);
+  y.Read("slam.loop.verify.ransac_iterations", &l.verify.ransac_iterations);
+  y.Read("slam.loop.verify.ransac_reprojection_px", &l.verify.ransac_reprojection_px);
+  y.Read("slam.loop.verify.min_ransac_inliers", &l.verify.min_ransac_inliers);
+  y.Read("slam.loop.verify.min_final_inliers", &l.verify.min_final_inliers);
+  y.Read("slam.loop.essential_graph.min_covisibility_weight", &l.essential_graph.min_covisibility_weight);
+  y.Read("slam.loop.essential_graph.max_iterations", &l.essential_graph.max_iterations);
+  auto& p = s->place_recognition;
+  y.Read("slam.place_recognition.min_common_words_ratio", &p.min_common_words_ratio);
+  y.Read("slam.place_recognition.group_size", &p.group_size);
+  y.Read("slam.place_recognition.group_score_ratio", &p.group_score_ratio);
+  auto& v = s->vocabulary;
+  std::string path;
+  if (y.Read("slam.vocabulary.path", &path)) v.explicit_path = path;
+  if (y.Read("slam.vocabulary.cache_dir", &path)) v.cache_dir = path;
+  y.Read("slam.vocabulary.branching", &v.vocabulary.branching);
+  y.Read("slam.vocabulary.levels", &v.vocabulary.levels);
+  y.Read("slam.vocabulary.synthetic_images", &v.synthetic_images);
+  y.Read("slam.load_map", &s->load_map);
+  y.Read("slam.localization_only", &s->localization_only);
+}
+
 }  // namespace
 
 void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options) {
@@ -113,6 +149,8 @@ void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options) {
   ReadMapping(yaml, &options->mapping);
   ReadMatcher(yaml, &options->matcher);
   ReadDepthNoise(yaml, &options->depth_noise);
+  ReadPlaceRecognition(yaml, options);
+  yaml.Read("slam.tracking.new_map_after_lost_frames", &options->tracking.new_map_after_lost_frames);
   options->Check();
 }
 

@@ -163,9 +163,9 @@ __attribute__((target("avx2,fma"))) void Row256(const RowJob& job) {
 
 #endif  // DROPD_KEYNET_X86
 
-// Register blocking per instruction set, chosen by measurement (bench/keypoint_bench): 8 outputs
-// x 2 vectors with 32 zmm registers, 8 x 1 with 16 ymm registers. Single-output layers are load
-// bound, so they compute 4 rows at once and reuse every loaded vector for up to 4 rows.
+// Register blocking per instruction set, chosen by timing variants on 640x480 (NB = 1..3): 8
+// outputs x 2 vectors with 32 zmm registers, 8 x 1 with 16 ymm registers. Single-output layers are
+// load bound, so they compute 4 rows at once and reuse every loaded vector for up to 4 rows.
 constexpr int kSingleOutputRows = 4;
 
 int RowsPerBlock(ConvIsa isa, int out_channels) {

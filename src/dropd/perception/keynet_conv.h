@@ -1,10 +1,11 @@
 #pragma once
 
-// The 5x5 convolution (stride 1, zero padding 2) that is nearly all of Key.Net's cost. It works
-// directly on padded planar tensors, holds a block of output pixels for all output channels in
-// vector registers and streams each input row once per block (about 90% of the FMA peak per core
-// with AVX-512 here, against ~15% for OpenCV DNN's convolution on these 8-channel layers, measured
-// by bench/keypoint_bench). The instruction set is picked at run time (AVX-512, AVX2+FMA, or a
+// The 5x5 convolution (stride 1, zero padding 2), over half of Key.Net's cost (55% of a detection
+// in perf). It works directly on padded planar tensors, holds a block of output pixels for all
+// output channels in vector registers and streams each input row once per block (about 90% of the
+// FMA peak per core with AVX-512 here, against ~15% for OpenCV DNN's convolution on these 8-channel
+// layers: the three layers at 640x480 took 17 ms vs 103 ms on one core in a one-off comparison, see
+// docs/benchmarks.md). The instruction set is picked at run time (AVX-512, AVX2+FMA, or a
 // portable scalar loop), so the binary needs no -march flag.
 
 #include <vector>

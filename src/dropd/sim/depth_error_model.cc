@@ -15,6 +15,7 @@ namespace {
 
 constexpr double kMinWeight = 1e-3;    // normalised-filter weight below which a pixel stays invalid
 constexpr double kMinFrequency = 0.2;  // cycles per image width of the slowest field component
+constexpr int kNoiseTableBits = 20;    // 1M Gaussian samples for the per-pixel noise
 
 void CheckRange(double v, double lo, double hi, const char* key, const char* what) {
   if (!(v >= lo && v <= hi)) throw ConfigError(std::string("depth_error.") + key, what);
@@ -83,6 +84,12 @@ DepthErrorModel::DepthErrorModel(const Options& options, std::uint64_t seed)
     w.drift = options_.bias_drift * (2.0 * unit(rng) - 1.0);
     w.amplitude = options_.bias_amplitude * std::sqrt(2.0 / k);
     waves_.push_back(w);
+  }
+  if (options_.noise_a > 0.0 || options_.noise_b > 0.0) {
+    std::mt19937 table_rng = MakeRng(seed, Stream::kDepthNoiseTable);
+    std::normal_distribution<float> normal(0.0f, 1.0f);
+    noise_table_.resize(std::size_t{1} << kNoiseTableBits);
+    for (float& v : noise_table_) v = normal(table_rng);
   }
 }
 
@@ -208,8 +215,13 @@ cv::Mat DepthErrorModel::Apply(const cv::Mat& true_depth, std::size_t frame_inde
   const cv::Mat field = BiasField(true_depth.size(), valid, frame_index);
   const float scale = static_cast<float>(FrameScale(frame_index));
   std::mt19937 rng = MakeRng(MixSeed(seed_, frame_index), Stream::kDepthFrame);
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  const bool noisy = options_.noise_a > 0.0 || options_.noise_b > 0.0;
+  const bool noisy = !noise_table_.empty();
+  if (noisy && static_cast<std::size_t>(true_depth.cols) > noise_table_.size()) {
+    throw InputError("", "depth map too wide for the simulated depth noise");
+  }
+  // Each row reads a run of the Gaussian table from its own random offset (see noise_table_).
+  std::uniform_int_distribution<std::size_t> offset(
+      0, noisy ? noise_table_.size() - true_depth.cols : 0);
   const float d_max = static_cast<float>(options_.d_max);
   const float d_min = static_cast<float>(options_.d_min_valid);
   const float beyond = options_.saturate ? d_max : 0.0f;
@@ -219,12 +231,13 @@ cv::Mat DepthErrorModel::Apply(const cv::Mat& true_depth, std::size_t frame_inde
     const float* s = smooth.ptr<float>(y);
     const float* b = field.ptr<float>(y);
     float* o = out.ptr<float>(y);
+    const float* gauss = noisy ? noise_table_.data() + offset(rng) : nullptr;
     for (int x = 0; x < true_depth.cols; ++x) {
       if (!(z[x] > 0.0f) || !(s[x] > 0.0f)) {
         o[x] = 0.0f;
         continue;
       }
-      const float n = noisy ? static_cast<float>(NoiseStd(z[x])) * normal(rng) : 0.0f;
+      const float n = noisy ? static_cast<float>(NoiseStd(z[x])) * gauss[x] : 0.0f;
       const float p = scale * b[x] * (s[x] + n);
       o[x] = p < d_min ? 0.0f : (p > d_max ? beyond : p);
     }

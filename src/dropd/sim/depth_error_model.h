@@ -91,6 +91,9 @@ class DepthErrorModel {
   mutable std::mutex mutex_;
   mutable std::vector<double> log_scales_;  // y_t, extended on demand
   mutable std::mt19937 scale_rng_;
+  // Standard normal samples drawn once; a frame's rows read runs of it from offsets drawn per
+  // (seed, frame, row), which is deterministic and ten times cheaper than a draw per pixel.
+  std::vector<float> noise_table_;
 };
 
 }  // namespace dropd::sim

@@ -34,9 +34,9 @@ DepthErrorModel::Options FastDepth() {
   o.global_scale = 1.0 / 0.52;  // predicts about 2x too far
   o.scale_cv = 0.18;
   o.scale_phi = 0.7;
-  o.bias_amplitude = 0.12;
-  o.noise_a = 0.02;
-  o.noise_b = 0.01;
+  o.bias_amplitude = 0.35;  // structured error of the measured clip: AbsRel 0.27 after scaling
+  o.noise_a = 0.03;
+  o.noise_b = 0.015;
   o.d_max = 10.0;  // NYU-v2 training range
   o.coarse_factor = kFastDepthCoarse;
   o.blur_sigma = 2.0;

@@ -27,6 +27,7 @@ enum class Stream : std::uint64_t {
   kDepthFrame = 7,
   kDepthField = 8,
   kDepthHoles = 9,
+  kDepthNoiseTable = 10,
 };
 
 inline std::mt19937 MakeRng(std::uint64_t seed, Stream stream) {

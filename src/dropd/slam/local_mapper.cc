@@ -247,6 +247,7 @@ void LocalMapper::CullRedundantKeyFrames(KeyFrame* keyframe) {
       kf->SetBad();
       if (kf->IsBad()) {
         map_->EraseKeyFrame(kf);
+        if (culled_callback_) culled_callback_(kf);
         ++culled;
       }
     }

@@ -59,6 +59,10 @@ class LocalMapper {
 
   // Receives every processed keyframe (the loop closer's input). Set before Start().
   void SetKeyFrameSink(std::function<void(KeyFrame*)> sink) { sink_ = std::move(sink); }
+  // Told about every keyframe culled as redundant (called with the map lock held).
+  void SetKeyFrameCulledCallback(std::function<void(KeyFrame*)> callback) {
+    culled_callback_ = std::move(callback);
+  }
 
   // Copy of the statistics (thread-safe).
   LocalMapperStats Stats() const;
@@ -82,6 +86,7 @@ class LocalMapper {
   DescriptorMatcher descriptor_matcher_;
   LocalBundleAdjuster bundle_adjuster_;
   std::function<void(KeyFrame*)> sink_;
+  std::function<void(KeyFrame*)> culled_callback_;
 
   std::list<MapPoint*> recent_points_;  // guarded by map mutex
 

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "dropd/core/errors.h"
+#include "dropd/slam/map_serializer.h"
 
 namespace dropd::slam {
 
@@ -26,16 +27,28 @@ void SystemOptions::Check() const {
 SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera,
                        bool depth_is_sensor, std::shared_ptr<const Vocabulary> vocabulary)
     : options_(options),
+      depth_is_sensor_(depth_is_sensor),
       camera_(camera),
       bounds_(ImageBounds::FromCamera(camera)),
       pyramid_(options.pyramid_scale_factor, options.pyramid_levels),
       vocabulary_(std::move(vocabulary)) {
   options_.Check();
   camera_.Check();
+  if (options_.load_map.empty()) {
+    map_ = std::make_unique<Map>();
+  } else {
+    LoadedMap loaded = LoadMap(options_.load_map, camera_);
+    map_ = std::move(loaded.map);
+    spdlog::info("loaded map '{}': {} keyframes, {} points (built with depth '{}')",
+                 options_.load_map, loaded.info.num_keyframes, loaded.info.num_map_points,
+                 loaded.info.depth_source);
+  }
   const DepthNoiseModel noise(options_.depth_noise);
-  tracker_ = std::make_unique<Tracker>(options_.tracking, &map_, camera_, bounds_, pyramid_,
+  TrackerOptions tracking = options_.tracking;
+  tracking.localization_only = options_.localization_only;
+  tracker_ = std::make_unique<Tracker>(tracking, map_.get(), camera_, bounds_, pyramid_,
                                        options_.matcher, noise, depth_is_sensor);
-  mapper_ = std::make_unique<LocalMapper>(options_.mapping, &map_, camera_, bounds_, pyramid_,
+  mapper_ = std::make_unique<LocalMapper>(options_.mapping, map_.get(), camera_, bounds_, pyramid_,
                                           options_.matcher, noise, depth_is_sensor,
                                           options_.keyframe_queue_capacity);
   if (options_.NeedsVocabulary()) {
@@ -43,9 +56,11 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
       vocabulary_ = std::make_shared<const Vocabulary>(LoadOrBuildDefaultVocabulary(options_.vocabulary));
     }
     database_ = std::make_unique<KeyFrameDatabase>(vocabulary_.get(), options_.place_recognition);
+    std::lock_guard lock(map_->mutex());
+    for (KeyFrame* kf : map_->KeyFrames()) database_->Add(kf);  // a loaded map
   }
   if (options_.loop.enabled) {
-    loop_closer_ = std::make_unique<LoopCloser>(options_.loop, &map_, database_.get(), camera_, bounds_,
+    loop_closer_ = std::make_unique<LoopCloser>(options_.loop, map_.get(), database_.get(), camera_, bounds_,
                                                 pyramid_, options_.matcher, options_.tracking.pose,
                                                 noise, depth_is_sensor);
   }
@@ -56,6 +71,9 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
     tracker_->SetRelocalizer([this](Frame& frame) { return relocalizer_->Relocalize(frame); });
   }
   mapper_->SetKeyFrameSink([this](KeyFrame* keyframe) { OnKeyFrameMapped(keyframe); });
+  mapper_->SetKeyFrameCulledCallback([this](KeyFrame* keyframe) {
+    if (database_) database_->Erase(keyframe);
+  });
   if (options_.threaded) {
     mapper_->Start();
     if (loop_closer_) loop_closer_->Start();
@@ -88,7 +106,7 @@ TrackingResult SlamSystem::Track(const frontend::FeatureFrame& frame) {
   }
   TrackingResult result =
       tracker_->Track(features, frame.index, frame.timestamp, !options_.threaded || mapper_->Idle());
-  if (result.new_keyframe != nullptr) {
+  if (result.new_keyframe != nullptr && !options_.localization_only) {
     if (options_.threaded) {
       mapper_->Enqueue(result.new_keyframe);
     } else {
@@ -101,6 +119,7 @@ TrackingResult SlamSystem::Track(const frontend::FeatureFrame& frame) {
 void SlamSystem::Finish() {
   if (finished_) return;
   finished_ = true;
+  if (options_.localization_only) return;
   if (mapper_->threaded()) {
     mapper_->WaitUntilIdle();
     mapper_->Stop();
@@ -109,6 +128,19 @@ void SlamSystem::Finish() {
     loop_closer_->WaitUntilIdle();
     loop_closer_->Stop();
   }
+}
+
+void SlamSystem::SaveMap(const std::filesystem::path& path) const {
+  MapFileInfo info;
+  info.camera = camera_;
+  info.depth_is_sensor = depth_is_sensor_;
+  info.depth_source = depth_is_sensor_ ? "sensor" : "predicted";
+  info.pyramid_scale_factor = options_.pyramid_scale_factor;
+  info.pyramid_levels = options_.pyramid_levels;
+  info.grid_cell_px = options_.grid_cell_px;
+  info.covisibility_min_shared = options_.mapping.covisibility_min_shared;
+  slam::SaveMap(*map_, info, path);
+  spdlog::info("map saved to {}", path.string());
 }
 
 int SlamSystem::MainComponent() const {
@@ -130,7 +162,7 @@ int SlamSystem::MainComponent() const {
 }
 
 std::size_t SlamSystem::FramesOutsideMainMap() const {
-  std::lock_guard lock(map_.mutex());
+  std::lock_guard lock(map_->mutex());
   const int main = MainComponent();
   std::size_t outside = 0;
   for (const auto& record : tracker_->records()) {
@@ -143,7 +175,7 @@ std::size_t SlamSystem::FramesOutsideMainMap() const {
 }
 
 io::Trajectory SlamSystem::CameraTrajectory() const {
-  std::lock_guard lock(map_.mutex());
+  std::lock_guard lock(map_->mutex());
   const int main = MainComponent();
   io::Trajectory trajectory;
   for (const auto& record : tracker_->records()) {
@@ -156,30 +188,30 @@ io::Trajectory SlamSystem::CameraTrajectory() const {
 }
 
 io::Trajectory SlamSystem::KeyFrameTrajectory() const {
-  std::lock_guard lock(map_.mutex());
+  std::lock_guard lock(map_->mutex());
   io::Trajectory trajectory;
   const int main = MainComponent();
-  for (KeyFrame* kf : map_.KeyFrames()) {
+  for (KeyFrame* kf : map_->KeyFrames()) {
     if (!kf->IsBad() && kf->component() == main) trajectory.push_back({kf->timestamp(), kf->T_world_cam()});
   }
   return trajectory;
 }
 
 std::vector<MapPointExport> SlamSystem::MapPoints() const {
-  std::lock_guard lock(map_.mutex());
+  std::lock_guard lock(map_->mutex());
   std::vector<MapPointExport> out;
-  for (MapPoint* mp : map_.MapPoints()) out.push_back({mp->position(), mp->color(), mp->NumObservations()});
+  for (MapPoint* mp : map_->MapPoints()) out.push_back({mp->position(), mp->color(), mp->NumObservations()});
   return out;
 }
 
 std::size_t SlamSystem::NumKeyFrames() const {
-  std::lock_guard lock(map_.mutex());
-  return map_.NumKeyFrames();
+  std::lock_guard lock(map_->mutex());
+  return map_->NumKeyFrames();
 }
 
 std::size_t SlamSystem::NumMapPoints() const {
-  std::lock_guard lock(map_.mutex());
-  return map_.NumMapPoints();
+  std::lock_guard lock(map_->mutex());
+  return map_->NumMapPoints();
 }
 
 }  // namespace dropd::slam

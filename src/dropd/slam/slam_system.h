@@ -5,6 +5,7 @@
 // closing (inline in sequential mode, each on its own thread otherwise), the place-recognition
 // vocabulary and keyframe database, and the relocaliser the tracker falls back on.
 
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -57,7 +58,11 @@ class SlamSystem {
   std::size_t NumKeyFrames() const;
   std::size_t NumMapPoints() const;
 
-  Map& map() { return map_; }
+  // Writes the map (versioned, checksummed; slam/map_serializer.h). Call after Finish().
+  void SaveMap(const std::filesystem::path& path) const;
+  bool localization_only() const { return options_.localization_only; }
+
+  Map& map() { return *map_; }
   Tracker& tracker() { return *tracker_; }
   LocalMapper& local_mapper() { return *mapper_; }
   LoopCloser* loop_closer() { return loop_closer_.get(); }
@@ -75,10 +80,11 @@ class SlamSystem {
   int MainComponent() const;  // requires the map lock
 
   SystemOptions options_;
+  bool depth_is_sensor_;
   PinholeCamera camera_;
   ImageBounds bounds_;
   ScalePyramid pyramid_;
-  Map map_;
+  std::unique_ptr<Map> map_;
   std::shared_ptr<const Vocabulary> vocabulary_;
   std::unique_ptr<KeyFrameDatabase> database_;
   std::unique_ptr<Tracker> tracker_;

@@ -35,6 +35,12 @@ struct SystemOptions {
   KeyFrameDatabaseOptions place_recognition;
   VocabularyCacheOptions vocabulary;
 
+  // Start from a saved map instead of an empty one (slam/map_serializer.h); with
+  // localization_only the map is only tracked against, never changed (no keyframes, no points,
+  // no mapping, no loop closing).
+  std::string load_map;
+  bool localization_only = false;
+
   bool NeedsVocabulary() const { return relocalisation || loop.enabled; }
 
   void Check() const;

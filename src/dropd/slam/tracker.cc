@@ -51,7 +51,14 @@ Tracker::Tracker(const TrackerOptions& options, Map* map, const PinholeCamera& c
       projection_matcher_(matcher_options, camera, bounds, pyramid),
       descriptor_matcher_(matcher_options, pyramid),
       pose_optimizer_(options.pose, camera),
-      depth_scale_(options.depth_scale) {}
+      depth_scale_(options.depth_scale) {
+  std::lock_guard lock(map_->mutex());
+  if (map_->NumKeyFrames() > 0) {
+    // A loaded map: the first frames have to be relocalised in it.
+    state_ = TrackingState::kLost;
+    component_ = map_->NumComponents() - 1;
+  }
+}
 
 TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::size_t frame_index,
                               Timestamp timestamp, bool mapper_idle) {
@@ -105,11 +112,13 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
       velocity_ = last_frame_.has_pose
                       ? std::optional<Rigid3d>(frame.T_cam_world * last_frame_.T_cam_world.Inverse())
                       : std::nullopt;
-      if (NeedNewKeyFrame(frame, inliers, mapper_idle)) result.new_keyframe = CreateKeyFrame(frame);
+      if (!options_.localization_only && NeedNewKeyFrame(frame, inliers, mapper_idle)) {
+        result.new_keyframe = CreateKeyFrame(frame);
+      }
     } else {
       velocity_.reset();
       frame.has_pose = false;
-      if (options_.new_map_after_lost_frames > 0 &&
+      if (!options_.localization_only && options_.new_map_after_lost_frames > 0 &&
           consecutive_lost_ >= options_.new_map_after_lost_frames) {
         // Give up on the current map for now: the next frame with depth starts a new one.
         component_ = map_->NewComponent();
@@ -226,8 +235,10 @@ int Tracker::TrackLocalMap(Frame& frame) {
   UpdateLocalPoints(frame);
   MatchLocalPoints(frame);
   const int inliers = OptimizePose(frame);
-  for (MapPoint* mp : frame.map_points) {
-    if (mp != nullptr) mp->IncreaseFound();
+  if (!options_.localization_only) {
+    for (MapPoint* mp : frame.map_points) {
+      if (mp != nullptr) mp->IncreaseFound();
+    }
   }
   return inliers;
 }
@@ -286,9 +297,10 @@ void Tracker::UpdateLocalPoints(const Frame& frame) {
 }
 
 int Tracker::MatchLocalPoints(Frame& frame) {
+  const int visible_increment = options_.localization_only ? 0 : 1;
   for (MapPoint* mp : frame.map_points) {
     if (mp == nullptr) continue;
-    mp->IncreaseVisible();
+    mp->IncreaseVisible(visible_increment);
     mp->last_frame_seen = frame.id;
   }
   const Vec3d center = frame.camera_center();
@@ -297,7 +309,7 @@ int Tracker::MatchLocalPoints(Frame& frame) {
     if (mp->last_frame_seen == frame.id || mp->IsBad()) continue;
     auto c = projection_matcher_.Project(mp, frame.T_cam_world, center, options_.local_map_min_view_cos);
     if (!c) continue;
-    mp->IncreaseVisible();
+    mp->IncreaseVisible(visible_increment);
     candidates.push_back(*c);
   }
   return projection_matcher_.MatchCandidates(frame, candidates, options_.local_map_radius_factor);

@@ -38,6 +38,8 @@ struct TrackerOptions {
   // next frame with enough depth, placed at the last known pose; loop closing merges it back when
   // it recognises the old map. 0 = never start a new map.
   int new_map_after_lost_frames = 30;
+  // Track against the map without changing it (set by the system for --localization).
+  bool localization_only = false;
   PoseOptimizerOptions pose;
   DepthScaleOptions depth_scale;
 
