@@ -34,3 +34,8 @@ endforeach()
 add_executable(frontend_bench frontend_bench.cc)
 target_link_libraries(frontend_bench PRIVATE dropd::frontend dropd::io CLI11::CLI11 dropd_compile_options)
 set_target_properties(frontend_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# SLAM back end alone (front end precomputed): tracking / mapping cost, queue, memory, growth.
+add_executable(backend_bench backend_bench.cc)
+target_link_libraries(backend_bench PRIVATE dropd::app CLI11::CLI11 dropd_compile_options)
+set_target_properties(backend_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -3,7 +3,10 @@
 // lag-1 autocorrelation, per-frame RMSE and AbsRel raw and after per-frame median scaling,
 // RMSE CV.
 //
-//   sim_depth_error_bench [--frames 1000] [--size 160x120]
+//   sim_depth_error_bench [--frames 1000] [--size 160x120] [--profile NAME=FILE.yaml ...]
+//
+// --profile adds a row for a custom error model: the depth_error.* keys of FILE applied on top of
+// the dav2 preset (what `dropd run --depth simulated:dav2 --config FILE` uses).
 
 #include <CLI/CLI.hpp>
 
@@ -13,6 +16,7 @@
 #include <vector>
 
 #include "dropd/core/statistics.h"
+#include "dropd/core/yaml_reader.h"
 #include "dropd/sim/depth_error_model.h"
 #include "dropd/sim/renderer.h"
 #include "dropd/sim/scenario.h"
@@ -67,6 +71,8 @@ int main(int argc, char** argv) {
   std::string size = "160x120";
   app.add_option("--frames", frames, "Frames of static_room")->capture_default_str();
   app.add_option("--size", size, "WIDTHxHEIGHT")->capture_default_str();
+  std::vector<std::string> profiles;
+  app.add_option("--profile", profiles, "NAME=FILE.yaml: depth_error.* overrides of dav2");
   CLI11_PARSE(app, argc, argv);
   dropd::sim::ScenarioOptions options;
   options.name = "static_room";
@@ -82,8 +88,19 @@ int main(int argc, char** argv) {
       "| preset | cfg scale CV | scale CV | cfg median | median pred/true | sensor/pred | "
       "lag-1 (cfg phi) | RMSE m | RMSE aligned m | AbsRel | AbsRel aligned | RMSE CV |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<std::pair<std::string, dropd::sim::DepthErrorModel::Options>> models;
   for (const std::string& name : dropd::sim::DepthErrorModel::PresetNames()) {
-    const dropd::sim::DepthErrorModel::Options o = dropd::sim::DepthErrorModel::Preset(name);
+    models.emplace_back(name, dropd::sim::DepthErrorModel::Preset(name));
+  }
+  for (const std::string& profile : profiles) {
+    const auto eq = profile.find('=');
+    if (eq == std::string::npos) return 2;
+    const auto yaml = dropd::YamlReader::FromFile(profile.substr(eq + 1));
+    models.emplace_back(profile.substr(0, eq),
+                        dropd::sim::DepthErrorModel::FromYaml(
+                            yaml, "depth_error.", dropd::sim::DepthErrorModel::Preset("dav2")));
+  }
+  for (const auto& [name, o] : models) {
     const dropd::sim::DepthErrorModel model(o, 1);
     std::vector<double> scales, logs, rmse, aligned, rel, rel_aligned;
     for (int i = 0; i < s.num_frames; ++i) {

@@ -2,8 +2,16 @@
 # output; the io/eval libraries are linked only to write their input files.
 dropd_add_test_suite(dropd_app_tests
   SOURCES
+    ablation_plan_test.cc
+    batch_runner_test.cc
+    bench_command_test.cc
+    configs_test.cc
+    dropd_cli.cc
     eval_command_test.cc
+    relocalisation_test.cc
+    report_test.cc
   LIBS
+    dropd::app
     dropd::eval
     nlohmann_json::nlohmann_json)
 add_dependencies(dropd_app_tests dropd)

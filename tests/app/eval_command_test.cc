@@ -3,13 +3,12 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/dropd_cli.h"
 #include "common/test_env.h"
 #include "dropd/core/resource_paths.h"
 #include "dropd/io/kitti_trajectory_io.h"
@@ -29,37 +28,10 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadAll(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
-
-// Runs `dropd <args>` with stdout and stderr captured in files of `dir`.
-RunResult RunDropd(const std::string& args, const std::filesystem::path& dir) {
-  const std::string binary = std::string(DROPD_BINARY_DIR) + "/bin/dropd";
-  const auto out = dir / "stdout.txt";
-  const auto err = dir / "stderr.txt";
-  const std::string command = Quote(binary) + " " + args + " > " + Quote(out.string()) + " 2> " +
-                              Quote(err.string()) + " < /dev/null";
-  const int status = std::system(command.c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = ReadAll(out);
-  result.err = ReadAll(err);
-  std::filesystem::remove(out);
-  std::filesystem::remove(err);
-  return result;
-}
+using RunResult = dropd::testing::CliResult;
+using dropd::testing::Quote;
+using dropd::testing::ReadAll;
+using dropd::testing::RunDropd;
 
 std::string EvalArgs(const std::filesystem::path& gt, const std::filesystem::path& est,
                      const std::string& extra = "") {

@@ -40,11 +40,15 @@ TEST(SensorDepthEstimatorTest, ClampModeClamps) {
   EXPECT_EQ(depth.at<float>(0, 0), 0.0f);  // holes stay holes
 }
 
-TEST(SensorDepthEstimatorTest, BadFramesGiveInputError) {
+TEST(SensorDepthEstimatorTest, FrameWithoutDepthGivesEmptyMap) {
   SensorDepthEstimator sensor;
   io::InputFrame no_depth = SyntheticFrame();
   no_depth.depth = cv::Mat();
-  EXPECT_THROW(sensor.Estimate(no_depth), InputError);
+  EXPECT_TRUE(sensor.Estimate(no_depth).empty());
+}
+
+TEST(SensorDepthEstimatorTest, BadFramesGiveInputError) {
+  SensorDepthEstimator sensor;
   io::InputFrame wrong_size = SyntheticFrame();
   wrong_size.depth = cv::Mat(4, 4, CV_32F, cv::Scalar(1.0f));
   EXPECT_THROW(sensor.Estimate(wrong_size), InputError);

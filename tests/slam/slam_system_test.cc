@@ -106,6 +106,49 @@ TEST(SlamSystemTest, UndecodableFramesAreLostAndTrackingContinues) {
   EXPECT_LT(RmsError(run), 0.01 * PathLength(run.truth));
 }
 
+// Kidnapped camera: after a second of frames without features the camera reappears facing a wall
+// that the last reference keyframe never saw but that was mapped at the start. Tracking must come
+// back within a second, through the relocaliser, into the same map and at the right pose.
+TEST(SlamSystemTest, RelocalisesKidnappedCameraIntoTheSameMap) {
+  constexpr int kFrames = 300;     // yawing by 2.5 pi: frame i faces 0.75 pi * i / 90
+  constexpr int kLostAt = 120;     // facing the wall opposite the first one
+  constexpr int kBlankFrames = 30;
+  constexpr int kResumeAt = 265;   // facing the first wall again, 3/4 of a turn later
+  SyntheticWorld world(SyntheticWorldOptions{});
+  const io::Trajectory truth = SyntheticWorld::MakeTurn(kFrames, 30.0, 2.5 * M_PI, 0.3);
+  SlamSystem system(SystemOptions{}, world.camera(), true, testing::SyntheticVocabulary());
+  std::size_t index = 0;
+  for (int i = 0; i < kLostAt; ++i) {
+    ASSERT_NE(system.Track(world.Observe(index++, truth[i])).state, TrackingState::kLost) << i;
+  }
+  for (int i = 0; i < kBlankFrames; ++i) {
+    frontend::FeatureFrame blank;
+    blank.index = index++;
+    blank.timestamp = truth[kLostAt].timestamp + (i + 1) / 30.0;
+    EXPECT_EQ(system.Track(blank).state, TrackingState::kLost);
+  }
+  const Rigid3d T_cam0_world = truth.front().T_world_cam.Inverse();
+  int recovered_after = -1;
+  double worst_error = 0.0;
+  for (int i = kResumeAt; i < kFrames; ++i) {
+    const auto result = system.Track(world.Observe(index++, truth[i]));
+    if (result.state == TrackingState::kLost) {
+      EXPECT_LT(recovered_after, 0) << "lost again at frame " << i;
+      continue;
+    }
+    if (recovered_after < 0) recovered_after = i - kResumeAt;
+    ASSERT_TRUE(result.T_world_cam.has_value());
+    const Vec3d expected = (T_cam0_world * truth[i].T_world_cam).translation();
+    worst_error = std::max(worst_error, (result.T_world_cam->translation() - expected).norm());
+  }
+  system.Finish();
+  ASSERT_GE(recovered_after, 0) << "never recovered";
+  EXPECT_LT(recovered_after, 30);
+  EXPECT_LT(worst_error, 0.03);
+  EXPECT_GE(system.relocalizer()->successes(), 1);
+  EXPECT_EQ(system.FramesOutsideMainMap(), 0u);
+}
+
 TEST(SlamSystemTest, OutlierKeypointsDoNotBreakTracking) {
   SyntheticWorldOptions world;
   world.outlier_fraction = 0.3;

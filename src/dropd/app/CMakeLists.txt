@@ -3,20 +3,36 @@
 # drive the same code the CLI runs.
 dropd_add_layer(app
   SOURCES
+    ablate_command.cc
+    ablation_plan.cc
+    batch_command.cc
+    batch_plan.cc
+    batch_runner.cc
+    batch_summary.cc
+    bench_command.cc
+    demo_command.cc
     depth_eval_command.cc
     eval_command.cc
     inspect_command.cc
     interrupt_handler.cc
+    paper_results.cc
     perception_config.cc
     pipeline.cc
     progress_bar.cc
+    report_command.cc
+    report_frames.cc
+    report_inputs.cc
+    report_svg.cc
+    report_writer.cc
     run_command.cc
     run_config.cc
+    run_job.cc
     run_options.cc
     run_outputs.cc
     run_session.cc
     sim_command.cc
     slam_config.cc
+    tum_benchmark.cc
     vocab_command.cc
   DEPS
     dropd::eval

@@ -18,5 +18,10 @@ void AddSimCommand(CLI::App& app, CommandRunner* runner);
 void AddRunCommand(CLI::App& app, CommandRunner* runner);
 void AddInspectCommand(CLI::App& app, CommandRunner* runner);
 void AddVocabCommand(CLI::App& app, CommandRunner* runner);
+void AddBatchCommand(CLI::App& app, CommandRunner* runner);
+void AddBenchCommand(CLI::App& app, CommandRunner* runner);
+void AddAblateCommand(CLI::App& app, CommandRunner* runner);
+void AddDemoCommand(CLI::App& app, CommandRunner* runner);
+void AddReportCommand(CLI::App& app, CommandRunner* runner);
 
 }  // namespace dropd::app

@@ -32,6 +32,11 @@ int main(int argc, char** argv) {
   dropd::app::AddSimCommand(app, &runner);
   dropd::app::AddInspectCommand(app, &runner);
   dropd::app::AddVocabCommand(app, &runner);
+  dropd::app::AddBatchCommand(app, &runner);
+  dropd::app::AddBenchCommand(app, &runner);
+  dropd::app::AddAblateCommand(app, &runner);
+  dropd::app::AddDemoCommand(app, &runner);
+  dropd::app::AddReportCommand(app, &runner);
 
   try {
     app.parse(argc, argv);

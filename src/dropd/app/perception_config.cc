@@ -1,7 +1,24 @@
 #include "dropd/app/perception_config.h"
 
+#include <algorithm>
+#include <vector>
+
+#include "dropd/core/errors.h"
+
 namespace dropd::app {
 namespace {
+
+void ReadNormalization(const YamlReader& y, perception::ImageNormalization* n) {
+  y.Read("depth.normalization.rgb", &n->rgb);
+  y.Read("depth.normalization.scale", &n->scale);
+  std::vector<double> values;
+  for (const char* name : {"mean", "std"}) {
+    const std::string key = std::string("depth.normalization.") + name;
+    if (!y.Read(key, &values)) continue;
+    if (values.size() != 3) throw ConfigError(key, "expected 3 numbers, one per channel");
+    std::copy(values.begin(), values.end(), (name[0] == 'm' ? n->mean : n->std).begin());
+  }
+}
 
 void ReadDepth(const YamlReader& y, RunConfig* c) {
   auto& d = c->depth;
@@ -33,6 +50,8 @@ void ReadDepth(const YamlReader& y, RunConfig* c) {
   y.Read("depth.output_index", &n.output_index);
   y.Read("depth.output_units", &n.output_units);
   y.Read("depth.inverse_factor", &n.inverse_factor);
+  y.Read("depth.min_valid_weight", &n.min_valid_weight);
+  ReadNormalization(y, &n.normalization);
 }
 
 void ReadKeypoints(const YamlReader& y, RunConfig* c) {
@@ -64,6 +83,11 @@ void ReadSegmentation(const YamlReader& y, RunConfig* c) {
   y.Read("segmentation.iou_threshold", &s.yolo.iou_threshold);
   y.Read("segmentation.max_detections", &s.yolo.max_detections);
   y.Read("segmentation.mask_threshold", &s.yolo.mask_threshold);
+  s.selfie.probability_threshold = s.yolo.mask_threshold;
+  y.Read("segmentation.class_agnostic_nms", &s.yolo.class_agnostic_nms);
+  y.Read("segmentation.classes", &s.yolo.classes);
+  y.Read("segmentation.box_units", &s.yolo.box_units);
+  y.Read("segmentation.min_area_fraction", &s.selfie.min_area_fraction);
   auto& m = c->masking;
   y.Read("masking.dynamic_classes", &m.dynamic_classes);
   y.Read("masking.dilation_radius_px", &m.dilation_radius_px);

@@ -22,7 +22,8 @@ std::unique_ptr<perception::DepthEstimator> MakeDepth(const RunConfig& config) {
     }
     preset = model.substr(std::string(kSimulatedPrefix).size() + 1);
   }
-  auto depth = sim::MakeSimulatedDepthEstimator(preset, config.simulated_seed);
+  auto depth = sim::MakeSimulatedDepthEstimator(preset, config.simulated_seed,
+                                                config.depth_error_overrides.get());
   if (config.depth.scaling.strategy != "raw") {
     depth = std::make_unique<perception::ScaledDepthEstimator>(std::move(depth), config.depth.scaling);
   }
@@ -64,6 +65,10 @@ Pipeline::Pipeline(const RunConfig& config) {
   auto depth = MakeDepth(config);
   depth_name_ = depth->Name();
   depth_is_sensor_ = depth->IsSensor();
+  if (depth_is_sensor_ && !reader_->HasDepth()) {
+    throw ConfigError("depth.model", "'" + depth_name_ + "' needs a sequence with sensor depth, but '" +
+                                         config.dataset + "' has none (depth.txt for TUM)");
+  }
   auto segmenter = MakeMasks(config);
   segmenter_name_ = segmenter ? segmenter->Name() : "none";
   auto detector = perception::MakeKeypointDetector(config.keypoints);

@@ -6,11 +6,8 @@
 #include <filesystem>
 
 #include "dropd/app/commands.h"
-#include "dropd/app/interrupt_handler.h"
-#include "dropd/app/progress_bar.h"
+#include "dropd/app/run_job.h"
 #include "dropd/app/run_options.h"
-#include "dropd/app/run_outputs.h"
-#include "dropd/app/run_session.h"
 
 namespace dropd::app {
 namespace {
@@ -18,24 +15,18 @@ namespace {
 int RunMain(const RunFlags& flags) {
   RunConfig config = ResolveRunConfig(flags);
   LogRunConfig(config);
-  Pipeline pipeline(config);
-  const std::filesystem::path out_dir = flags.out;
-  std::filesystem::create_directories(out_dir);
-  ProgressBar progress("dropd run");
-  RunHooks hooks;
-  hooks.stop = InstallInterruptHandler();
-  hooks.progress = [&](std::size_t done, std::optional<std::size_t> total) { progress.Update(done, total); };
-  hooks.periodic = [&] { WriteTrajectories(out_dir, pipeline.slam()); };
-  const RunResult run = RunSession(pipeline, config, hooks);
-  progress.Finish();
-  const nlohmann::json metrics = WriteRunOutputs(out_dir, run, pipeline, config);
-  if (flags.save_map) pipeline.slam().SaveMap(*flags.save_map);
+  RunJobOptions options;
+  options.out_dir = flags.out;
+  options.report = flags.report;
+  options.save_map = flags.save_map;
+  const RunJobResult job = RunToFolder(config, options);
   if (flags.json) {
-    std::printf("%s\n", metrics.dump(2).c_str());
+    std::printf("%s\n", job.metrics.dump(2).c_str());
   } else {
-    std::printf("%s", FormatRunSummary(metrics, out_dir).c_str());
+    std::printf("%s", FormatRunSummary(job.metrics, options.out_dir).c_str());
+    if (job.report) std::printf("  report %s\n", job.report->string().c_str());
   }
-  return run.interrupted ? 130 : 0;
+  return job.interrupted ? 130 : 0;
 }
 
 }  // namespace

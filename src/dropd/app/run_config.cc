@@ -7,6 +7,7 @@
 #include "dropd/app/perception_config.h"
 #include "dropd/app/slam_config.h"
 #include "dropd/io/camera_config.h"
+#include "dropd/sim/depth_error_model.h"
 #include "dropd/slam/depth_scale_estimator.h"
 
 namespace dropd::app {
@@ -31,6 +32,17 @@ void ReadRunBlock(const YamlReader& y, RunConfig* c) {
 
 }  // namespace
 
+namespace {
+constexpr const char* kDepthErrorPrefix = "depth_error.";
+
+bool HasKeyUnder(const YamlReader& yaml, const std::string& prefix) {
+  for (const std::string& key : yaml.Keys()) {
+    if (key.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+}  // namespace
+
 RunConfig LoadRunConfig(const std::string& path) {
   RunConfig config;
   if (path.empty()) return config;
@@ -42,6 +54,12 @@ RunConfig LoadRunConfig(const std::string& path) {
   ReadPerceptionOptions(yaml, &config);
   ReadSlamOptions(yaml, &config.slam);
   config.eval = eval::ReadAteOptions(yaml, "eval");
+  if (HasKeyUnder(yaml, kDepthErrorPrefix)) {
+    // Validated (and marked as read) now against the file's preset; applied in the Pipeline.
+    sim::DepthErrorModel::FromYaml(yaml, kDepthErrorPrefix,
+                                   sim::DepthErrorModel::Preset(config.simulated_preset));
+    config.depth_error_overrides = std::make_shared<const YamlReader>(yaml);
+  }
   const auto unused = yaml.UnusedKeys();
   if (!unused.empty()) {
     std::string list;

@@ -7,10 +7,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "dropd/core/pinhole_camera.h"
+#include "dropd/core/yaml_reader.h"
 #include "dropd/eval/ate.h"
 #include "dropd/frontend/frontend.h"
 #include "dropd/io/sequence_factory.h"
@@ -34,6 +36,9 @@ struct RunConfig {
   perception::DepthEstimatorOptions depth;
   std::string simulated_preset = "dav2";
   uint64_t simulated_seed = 1;             // depth.simulated_seed
+  // depth_error.* keys of the file: overrides of the simulated preset's error model, applied on top
+  // of whichever preset the run ends up with (the --depth flag may change it after loading).
+  std::shared_ptr<const YamlReader> depth_error_overrides;
   perception::KeypointOptions keypoints;
   // segmentation.model may also be "gt" (the sequence's rendered instance masks).
   perception::SegmenterOptions segmentation;

@@ -27,6 +27,7 @@ void AddRunFlags(CLI::App* cmd, RunFlags* f) {
   cmd->add_option("--max-frames", f->max_frames, "Process at most this many frames");
   cmd->add_flag("--sequential", f->sequential, "Deterministic single-threaded mode");
   cmd->add_flag("--json", f->json, "Print metrics.json to stdout instead of a summary");
+  cmd->add_flag("--report", f->report, "Also write a self-contained report.html (docs/report.md)");
 }
 
 RunConfig ResolveRunConfig(const RunFlags& f) {

@@ -33,6 +33,7 @@ struct RunFlags {
   std::optional<int> max_frames;
   bool sequential = false;
   bool json = false;
+  bool report = false;  // also write report.html (report_writer.h)
 };
 
 void AddRunFlags(CLI::App* cmd, RunFlags* flags);

@@ -124,6 +124,7 @@ nlohmann::json BuildMetrics(const RunResult& run, Pipeline& pipeline, const RunC
     m["relocalisation"] = {{"attempts", relocaliser->attempts()}, {"successes", relocaliser->successes()}};
   }
   m["frames_outside_main_map"] = slam.FramesOutsideMainMap();
+  m["frames_without_sensor_depth"] = pipeline.frontend().frames_without_sensor_depth();
   m["depth_source"] = pipeline.depth_name();
   m["depth_is_sensor"] = pipeline.depth_is_sensor();
   if (evaluation.se3) {

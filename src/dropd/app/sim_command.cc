@@ -26,6 +26,8 @@ struct SimArgs {
   std::string blur = "default";
   std::string noise = "on";
   std::string groundtruth;
+  std::string dropout;  // START:COUNT
+  std::string dropout_mode = "blank";
   bool overwrite = false;
 };
 
@@ -39,6 +41,16 @@ void ParseSize(const std::string& text, int* width, int* height) {
   *height = std::stoi(m[2]);
 }
 
+void ParseDropout(const std::string& text, int* start, int* count) {
+  static const std::regex pattern("^([0-9]{1,7}):([0-9]{1,7})$");
+  std::smatch m;
+  if (!std::regex_match(text, m, pattern)) {
+    throw ConfigError("--dropout", "expected START:COUNT such as 60:30, got '" + text + "'");
+  }
+  *start = std::stoi(m[1]);
+  *count = std::stoi(m[2]);
+}
+
 int RunSim(const SimArgs& args) {
   sim::ScenarioOptions options;
   options.name = args.scenario;
@@ -48,6 +60,10 @@ int RunSim(const SimArgs& args) {
   if (args.blur != "default") options.motion_blur = args.blur == "on";
   options.image_noise = args.noise == "on";
   options.groundtruth = args.groundtruth;
+  if (!args.dropout.empty()) {
+    ParseDropout(args.dropout, &options.dropout_start, &options.dropout_frames);
+    options.dropout_mode = args.dropout_mode == "blur" ? sim::FrameDropout::kBlur : sim::FrameDropout::kBlank;
+  }
   if (!args.groundtruth.empty() && args.scenario != "tum_replay") {
     throw ConfigError("--groundtruth", "only used by the tum_replay scenario");
   }
@@ -88,6 +104,11 @@ void AddSimCommand(CLI::App& app, CommandRunner* runner) {
       ->capture_default_str();
   cmd->add_option("--groundtruth", args->groundtruth,
                   "TUM groundtruth file to replay (tum_replay only)");
+  cmd->add_option("--dropout", args->dropout,
+                  "Forced tracking loss: START:COUNT frames get a degraded colour image");
+  cmd->add_option("--dropout-mode", args->dropout_mode, "How dropped-out frames look")
+      ->check(CLI::IsMember({"blank", "blur"}))
+      ->capture_default_str();
   cmd->add_flag("--overwrite", args->overwrite, "Replace an earlier sequence in --out");
   cmd->callback([runner, args] { *runner = [args] { return RunSim(*args); }; });
 }

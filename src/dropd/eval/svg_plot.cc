@@ -45,28 +45,6 @@ std::string Num(double v) {
   return buffer;
 }
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 // 1, 2 or 5 times a power of ten, giving about `target` intervals over `span`.
 double NiceStep(double span, int target) {
@@ -116,9 +94,9 @@ class Panel {
           << TickLabel(v, ys) << "</text>\n";
     }
     svg << "<text x='" << Num(left_ + width_ / 2) << "' y='" << Num(top_ + height_ + 36)
-        << "' text-anchor='middle'>" << Escape(x_label) << "</text>\n"
+        << "' text-anchor='middle'>" << XmlEscape(x_label) << "</text>\n"
         << "<text transform='translate(" << Num(left_ - 48) << "," << Num(top_ + height_ / 2)
-        << ") rotate(-90)' text-anchor='middle'>" << Escape(y_label) << "</text>\n";
+        << ") rotate(-90)' text-anchor='middle'>" << XmlEscape(y_label) << "</text>\n";
   }
 
   template <typename Points>
@@ -245,7 +223,7 @@ void WriteTrajectorySvg(const std::filesystem::path& path, const io::Trajectory&
       << "' viewBox='0 0 " << width << " " << height
       << "' font-family='sans-serif' font-size='12'>\n"
       << "<rect width='100%' height='100%' fill='white'/>\n"
-      << "<text x='" << options.margin << "' y='20' font-size='15'>" << Escape(options.title)
+      << "<text x='" << options.margin << "' y='20' font-size='15'>" << XmlEscape(options.title)
       << "</text>\n";
   view.DrawAxes(svg, std::string(kAxisNames[a]) + " [m]", std::string(kAxisNames[b]) + " [m]",
                 options.target_ticks);
@@ -256,6 +234,30 @@ void WriteTrajectorySvg(const std::filesystem::path& path, const io::Trajectory&
   error_panel.DrawPolyline(svg, errors, kErrorColour);
   svg << "</svg>\n";
   io::WriteFileAtomically(path, svg.str());
+}
+
+std::string XmlEscape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace dropd::eval

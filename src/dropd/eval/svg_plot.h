@@ -29,6 +29,9 @@ struct SvgPlotOptions {
   void Check() const;                   // ConfigError "plot.<field>"
 };
 
+// Escapes & < > " for XML text and attribute values (SVG, HTML).
+std::string XmlEscape(const std::string& text);
+
 // Writes atomically. InputError if both trajectories are empty or the file cannot be written.
 // Non-finite error values are skipped.
 void WriteTrajectorySvg(const std::filesystem::path& path, const io::Trajectory& gt_aligned,

@@ -15,6 +15,7 @@ namespace dropd::frontend {
 struct Frontend::ModuleOutputs {
   cv::Mat depth;
   std::string depth_error;
+  bool depth_missing = false;  // a sensor-depth run and this frame has no depth map
   double depth_ms = 0.0;
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;
@@ -65,6 +66,9 @@ void Frontend::RunModules(const io::InputFrame& frame, const cv::Mat& gray, Modu
     const Stopwatch watch;
     try {
       out->depth = depth_->Estimate(frame);
+      // A sensor returns no map for RGB frames without an associated depth image, which is
+      // normal in TUM sequences (the depth camera runs at its own clock): not a failure.
+      out->depth_missing = out->depth.empty() && depth_->IsSensor();
     } catch (const std::exception& e) {
       out->depth_error = e.what();
     }
@@ -160,7 +164,15 @@ FeatureFrame Frontend::Process(const io::InputFrame& frame) {
 
   ModuleOutputs modules;
   RunModules(frame, gray, &modules);
-  if (!modules.depth_error.empty()) {
+  if (modules.depth_missing) {
+    ++frames_without_sensor_depth_;
+    if (frames_without_sensor_depth_ == 1) {
+      spdlog::warn("frame {}: no sensor depth associated; such frames keep keypoints without "
+                   "depth (further ones are logged at debug level)", frame.index);
+    } else {
+      spdlog::debug("frame {}: no sensor depth associated", frame.index);
+    }
+  } else if (!modules.depth_error.empty()) {
     spdlog::warn("frame {}: depth failed, keypoints keep depth 0: {}", frame.index,
                  modules.depth_error);
   } else if (!modules.depth.empty() &&

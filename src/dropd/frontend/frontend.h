@@ -62,6 +62,8 @@ class Frontend {
   const PinholeCamera& camera() const { return camera_; }
   const Options& options() const { return options_; }
   bool has_segmenter() const { return segmenter_ != nullptr; }
+  // Frames of a sensor-depth run that had no associated depth map.
+  std::size_t frames_without_sensor_depth() const { return frames_without_sensor_depth_; }
 
  private:
   struct ModuleOutputs;
@@ -77,6 +79,7 @@ class Frontend {
   DepthSampler sampler_;
   Options options_;
   std::unique_ptr<ThreadPool> pool_;
+  std::size_t frames_without_sensor_depth_ = 0;
 };
 
 }  // namespace dropd::frontend

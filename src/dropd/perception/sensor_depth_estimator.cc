@@ -11,10 +11,9 @@ SensorDepthEstimator::SensorDepthEstimator(Options options) : options_(std::move
 cv::Mat SensorDepthEstimator::Estimate(const io::InputFrame& frame) {
   const std::string where = frame.image_path.empty() ? "sensor depth" : frame.image_path;
   if (frame.image.empty()) throw InputError(where, "empty image given to depth estimation");
-  if (!frame.has_depth()) {
-    throw InputError(where,
-                     "depth 'sensor' needs a sequence with sensor depth (depth.txt for TUM)");
-  }
+  // An RGB frame without an associated depth image (TUM: the depth camera has its own clock).
+  // Whether the sequence has depth at all is checked when the pipeline is assembled.
+  if (!frame.has_depth()) return cv::Mat();
   if (frame.depth.type() != CV_32FC1) {
     throw InputError(where, "sensor depth must be CV_32FC1 metres, got type " +
                                 std::to_string(frame.depth.type()));

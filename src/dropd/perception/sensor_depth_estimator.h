@@ -24,7 +24,8 @@ class SensorDepthEstimator : public DepthEstimator {
 
   explicit SensorDepthEstimator(Options options = {});
 
-  // Throws InputError if the frame has no depth, or depth of the wrong type or size.
+  // An empty map for a frame without depth (no associated depth image); InputError for depth of
+  // the wrong type or size.
   cv::Mat Estimate(const io::InputFrame& frame) override;
   std::string Name() const override { return "sensor"; }
   bool IsSensor() const override { return true; }

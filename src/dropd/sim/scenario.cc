@@ -94,6 +94,9 @@ void ScenarioOptions::Check() const {
     throw ConfigError("sim.size", "width and height must be in [16, 8192]");
   }
   if (!(fps > 0.0)) throw ConfigError("sim.fps", "must be positive");
+  if (dropout_start < 0 || dropout_frames < 0) {
+    throw ConfigError("sim.dropout", "start and frame count must be >= 0");
+  }
   if (!(start_timestamp >= 0.0) || !std::isfinite(start_timestamp)) {
     throw ConfigError("sim.start_timestamp", "must be finite and >= 0");
   }
@@ -120,6 +123,9 @@ Scenario MakeScenario(const ScenarioOptions& options) {
   s.seed = options.seed;
   s.fps = options.fps;
   s.start_timestamp = options.start_timestamp;
+  s.dropout_start = options.dropout_start;
+  s.dropout_frames = options.dropout_frames;
+  s.dropout_mode = options.dropout_mode;
   s.camera = SimCamera(options.width, options.height);
   s.motion = MakeMotion(options.name, options);
 

@@ -25,6 +25,9 @@
 
 namespace dropd::sim {
 
+// How dropped-out frames look: a flat grey image, or a blur strong enough to leave no corners.
+enum class FrameDropout { kBlank, kBlur };
+
 struct ScenarioOptions {
   std::string name = "static_room";
   int frames = 0;  // 0: the scenario's default length
@@ -36,6 +39,11 @@ struct ScenarioOptions {
   std::filesystem::path groundtruth;  // tum_replay: TUM trajectory file to replay
   double fps = 30.0;
   double start_timestamp = 1.0e9;  // seconds, timestamp of frame 0
+  // Forced tracking loss: frames [dropout_start, dropout_start + dropout_frames) get a degraded
+  // colour image (depth, masks and groundtruth stay exact), to test relocalisation.
+  int dropout_start = 0;
+  int dropout_frames = 0;     // 0 = no dropout
+  FrameDropout dropout_mode = FrameDropout::kBlank;
 
   void Check() const;
 };
@@ -50,6 +58,13 @@ struct Scenario {
   double fps = 30.0;
   double start_timestamp = 1.0e9;
   std::uint64_t seed = 1;
+  int dropout_start = 0;
+  int dropout_frames = 0;
+  FrameDropout dropout_mode = FrameDropout::kBlank;
+
+  bool DroppedOut(int index) const {
+    return index >= dropout_start && index < dropout_start + dropout_frames;
+  }
 
   // Seconds since the start, the time the motion and the people are evaluated at.
   double FrameTime(int index) const { return index / fps; }

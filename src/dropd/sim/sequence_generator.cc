@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include "dropd/core/stopwatch.h"
 #include "dropd/sim/seeding.h"
 #include "dropd/sim/sequence_writer.h"
@@ -9,6 +11,17 @@
 namespace dropd::sim {
 namespace {
 constexpr int kProgressEvery = 50;  // frames between progress lines
+// Blur of a dropped-out frame: wide enough that no corner detector finds structure, like a
+// camera swung hard or held against a surface.
+constexpr double kDropoutBlurSigmaPx = 15.0;
+
+void DegradeImage(FrameDropout mode, cv::Mat* image) {
+  if (mode == FrameDropout::kBlank) {
+    image->setTo(cv::mean(*image));
+  } else {
+    cv::GaussianBlur(*image, *image, cv::Size(), kDropoutBlurSigmaPx);
+  }
+}
 }  // namespace
 
 GenerationStats GenerateSequence(Scenario* scenario, const std::filesystem::path& out_dir,
@@ -24,10 +37,11 @@ GenerationStats GenerateSequence(Scenario* scenario, const std::filesystem::path
   for (int i = 0; i < scenario->num_frames; ++i) {
     const double t = scenario->FrameTime(i);
     Stopwatch render;
-    const RenderedFrame frame =
+    RenderedFrame frame =
         renderer.Render(scenario->scene, *scenario->motion, t, interval,
                         MixSeed(scenario->seed, static_cast<std::uint64_t>(i)));
     render_ms += render.ElapsedMs();
+    if (scenario->DroppedOut(i)) DegradeImage(scenario->dropout_mode, &frame.image);
     writer.WriteFrame(scenario->TimestampOf(i), frame, scenario->motion->PoseAt(t));
     if ((i + 1) % kProgressEvery == 0 || i + 1 == scenario->num_frames) {
       spdlog::info("sim {}: frame {}/{} ({:.1f} ms render/frame)", scenario->name, i + 1,

@@ -24,11 +24,16 @@ cv::Mat SimulatedDepthEstimator::Estimate(const io::InputFrame& frame) {
   return model_.Apply(frame.depth, frame.index);
 }
 
-std::unique_ptr<perception::DepthEstimator> MakeSimulatedDepthEstimator(const std::string& preset,
-                                                                        std::uint64_t seed) {
+std::unique_ptr<perception::DepthEstimator> MakeSimulatedDepthEstimator(
+    const std::string& preset, std::uint64_t seed, const YamlReader* overrides) {
   const std::string name = preset.empty() ? kDefaultPreset : preset;
-  return std::make_unique<SimulatedDepthEstimator>("simulated:" + name,
-                                                   DepthErrorModel::Preset(name), seed);
+  DepthErrorModel::Options options = DepthErrorModel::Preset(name);
+  std::string label = "simulated:" + name;
+  if (overrides != nullptr) {
+    options = DepthErrorModel::FromYaml(*overrides, "depth_error.", options);
+    label += "+custom";
+  }
+  return std::make_unique<SimulatedDepthEstimator>(label, options, seed);
 }
 
 }  // namespace dropd::sim

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "dropd/core/yaml_reader.h"
 #include "dropd/perception/depth_estimator.h"
 #include "dropd/sim/depth_error_model.h"
 
@@ -32,7 +33,8 @@ class SimulatedDepthEstimator : public perception::DepthEstimator {
 };
 
 // `preset` is a DepthErrorModel preset name ("dav2", ...; empty = "dav2"). ConfigError if unknown.
-std::unique_ptr<perception::DepthEstimator> MakeSimulatedDepthEstimator(const std::string& preset,
-                                                                        std::uint64_t seed);
+// `overrides` (optional) holds depth_error.* keys applied on top of the preset.
+std::unique_ptr<perception::DepthEstimator> MakeSimulatedDepthEstimator(
+    const std::string& preset, std::uint64_t seed, const YamlReader* overrides = nullptr);
 
 }  // namespace dropd::sim

@@ -12,8 +12,12 @@ struct DepthNoiseOptions {
   // Sensor: sigma = max(sensor_min_sigma, sensor_quadratic * d^2)  [m].
   double sensor_quadratic = 0.0025;
   double sensor_min_sigma = 0.003;
-  // Predicted: sigma = max(predicted_min_sigma, predicted_relative * d)  [m].
-  double predicted_relative = 0.05;
+  // Predicted: sigma = max(predicted_min_sigma, predicted_relative * d)  [m]. Networks err by 10 %
+  // and more, in smooth, frame-correlated patterns; priors tighter than that hold the map in the
+  // network's distorted shape and keep bundle adjustment (and loop correction) from straightening
+  // it: on loop_room (simulated DAv2) 0.05 gave ATE 7.7 / 6.1 cm without / with loop closing,
+  // 0.12 gives 5.8 / 1.9 cm (docs/results.md).
+  double predicted_relative = 0.12;
   double predicted_min_sigma = 0.02;
 
   void Check() const;

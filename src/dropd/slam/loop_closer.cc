@@ -133,6 +133,7 @@ std::optional<LoopClosureEvent> LoopCloser::TryCloseLoop(KeyFrame* current, KeyF
       if (!match) ++stats_.candidates_rejected;
     }
     if (!match) return std::nullopt;
+    correcting_ = true;
     Correct(current, candidate, *match, &event, &non_corrected, &connections);
     had_loop_ = true;
     last_loop_keyframe_id_ = current->id();
@@ -142,6 +143,7 @@ std::optional<LoopClosureEvent> LoopCloser::TryCloseLoop(KeyFrame* current, KeyF
                event.correction_translation, event.correction_rotation_deg);
   const auto graph = graph_optimizer_.Optimize(*map_, candidate, non_corrected, connections);
   event.essential_graph_ms = graph.solve_ms;
+  correcting_ = false;
   if (options_.global_ba) {
     if (thread_.joinable()) {
       LaunchGlobalBa();

@@ -64,6 +64,9 @@ class LoopCloser {
 
   LoopCloserStats Stats() const;
   bool global_ba_running() const { return gba_running_.load(); }
+  // True from an accepted verification until the essential graph is solved, and while a global
+  // BA runs: what benchmarks watch to show that tracking is not stalled by loop correction.
+  bool CorrectionInProgress() const { return correcting_.load() || gba_running_.load(); }
 
  private:
   // Keeps candidates whose covisibility group was also a candidate group for the previous
@@ -108,6 +111,7 @@ class LoopCloser {
   std::mutex gba_mutex_;  // guards gba_thread_ (launched by the loop thread, joined by Finish)
   std::thread gba_thread_;
   std::atomic<bool> gba_running_{false};
+  std::atomic<bool> correcting_{false};
   std::atomic<bool> gba_abort_{false};
 
   mutable std::mutex stats_mutex_;

@@ -1,0 +1,139 @@
+#include "dropd/app/report_frames.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "dropd/core/errors.h"
+#include "dropd/core/statistics.h"
+#include "dropd/frontend/feature_visualization.h"
+
+namespace dropd::app {
+namespace {
+
+// Depth colour range: these percentiles of the valid depths, so a few outliers do not wash out
+// the map.
+constexpr double kDepthLowPercentile = 1.0;
+constexpr double kDepthHighPercentile = 99.0;
+// Every this many pixels in each direction are sampled for the percentiles (cheap, and plenty).
+constexpr int kDepthSampleStride = 4;
+
+std::optional<std::pair<double, double>> DepthRange(const cv::Mat& depth) {
+  std::vector<double> valid;
+  for (int v = 0; v < depth.rows; v += kDepthSampleStride) {
+    const float* row = depth.ptr<float>(v);
+    for (int u = 0; u < depth.cols; u += kDepthSampleStride) {
+      if (row[u] > 0.0f && std::isfinite(row[u])) valid.push_back(row[u]);
+    }
+  }
+  if (valid.empty()) return std::nullopt;
+  const double lo = stats::Percentile(valid, kDepthLowPercentile);
+  const double hi = stats::Percentile(valid, kDepthHighPercentile);
+  return std::make_pair(lo, std::max(hi, lo + 1e-3));
+}
+
+cv::Mat Render(const frontend::FeatureFrame& f, const io::InputFrame& input) {
+  const cv::Mat image = !input.image.empty() ? input.image : f.color;
+  std::vector<cv::Mat> panels;
+  panels.push_back(frontend::DrawKeypoints(image, f.keypoints,
+                                           std::to_string(f.size()) + " static keypoints, " +
+                                               std::to_string(f.num_removed_dynamic) +
+                                               " dynamic removed"));
+  if (!f.dynamic_mask.empty()) {
+    panels.push_back(frontend::OverlayMask(image, f.dynamic_mask, "dilated dynamic mask"));
+  }
+  if (!f.depth_map.empty() && f.depth_map.type() == CV_32FC1) {
+    if (const auto range = DepthRange(f.depth_map)) {
+      panels.push_back(frontend::ColorizeDepth(f.depth_map, range->first, range->second,
+                                               "depth: " + f.depth_source));
+    }
+  }
+  return frontend::SideBySide(panels);
+}
+
+}  // namespace
+
+void ReportFrameSampler::Options::Check() const {
+  if (count < 0) throw ConfigError("report.frames.count", "must be >= 0");
+  if (!(scale > 0.0 && scale <= 1.0)) throw ConfigError("report.frames.scale", "must be in (0, 1]");
+  if (jpeg_quality < 0 || jpeg_quality > 100) {
+    throw ConfigError("report.frames.jpeg_quality", "must be in [0, 100]");
+  }
+  if (unknown_length_stride == 0)
+    throw ConfigError("report.frames.unknown_length_stride", "must be > 0");
+}
+
+ReportFrameSampler::ReportFrameSampler(std::optional<std::size_t> total_frames,
+                                       const Options& options)
+    : options_(options) {
+  options_.Check();
+  if (total_frames) {
+    known_length_ = true;
+    const std::size_t n = *total_frames;
+    // Evenly inside the run, not at its ends: the first frames are often not yet initialised.
+    for (int k = 0; k < options_.count && n > 0; ++k) {
+      const std::size_t p = (static_cast<std::size_t>(k) + 1) * n / (options_.count + 1);
+      if (positions_.empty() || positions_.back() != p) positions_.push_back(std::min(p, n - 1));
+    }
+  }
+}
+
+bool ReportFrameSampler::Chosen(std::size_t position) const {
+  if (static_cast<int>(images_.size()) >= options_.count) return false;
+  if (known_length_)
+    return std::find(positions_.begin(), positions_.end(), position) != positions_.end();
+  return position % options_.unknown_length_stride == 0;
+}
+
+void ReportFrameSampler::Offer(const frontend::FeatureFrame& features,
+                               const io::InputFrame& input) {
+  const std::size_t position = seen_++;
+  if (!Chosen(position) || !features.ok()) return;
+  cv::Mat picture = Render(features, input);
+  if (picture.empty()) return;
+  cv::resize(picture, picture, cv::Size(), options_.scale, options_.scale, cv::INTER_AREA);
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".jpg", picture, bytes, {cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality}))
+    return;
+  ReportImage image;
+  image.index = features.index;
+  image.timestamp = features.timestamp;
+  image.caption = "frame " + std::to_string(features.index) + ": " +
+                  std::to_string(features.num_detected) + " detected, " +
+                  std::to_string(features.size()) + " kept, " +
+                  std::to_string(features.num_without_depth) + " without depth";
+  image.base64 = Base64Encode(bytes);
+  images_.push_back(std::move(image));
+}
+
+std::string Base64Encode(const std::vector<unsigned char>& bytes) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (bytes[i] << 16) | (bytes[i + 1] << 8) | bytes[i + 2];
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = bytes[i] << 16;
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (bytes[i] << 16) | (bytes[i + 1] << 8);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+}  // namespace dropd::app

@@ -1,0 +1,86 @@
+// Every shipped configuration in configs/ must load: unknown keys and bad values are errors, so a
+// renamed key cannot silently leave a documented config doing something else.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "common/test_env.h"
+#include "dropd/app/run_config.h"
+#include "dropd/core/errors.h"
+
+namespace dropd::app {
+namespace {
+
+TEST(ConfigsTest, EveryShippedConfigLoads) {
+  const std::filesystem::path dir = std::filesystem::path(DROPD_SOURCE_DIR) / "configs";
+  int loaded = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    RunConfig config;
+    EXPECT_NO_THROW(config = LoadRunConfig(entry.path().string()));
+    EXPECT_EQ(config.source_file, entry.path().string());
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 5);
+}
+
+TEST(ConfigsTest, TumFr1ConfigSelectsThePaperPipeline) {
+  const RunConfig config =
+      LoadRunConfig((std::filesystem::path(DROPD_SOURCE_DIR) / "configs/tum_fr1.yaml").string());
+  ASSERT_TRUE(config.camera.has_value());
+  EXPECT_NEAR(config.camera->fx(), 517.306408, 1e-6);
+  EXPECT_EQ(config.depth.model, "fastdepth");
+  EXPECT_EQ(config.keypoints.detector, "keynet");
+  EXPECT_EQ(config.segmentation.model, "yolo");
+  EXPECT_DOUBLE_EQ(config.sequence.tum.offset, -0.02);
+}
+
+TEST(ConfigsTest, PerceptionKeysReachTheirOptions) {
+  const auto path = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "c.yaml", R"(
+depth:
+  min_valid_weight: 0.25
+  normalization: {rgb: false, scale: 1.0, mean: [0.485, 0.456, 0.406], std: [0.229, 0.224, 0.225]}
+segmentation:
+  classes: [0, 2]
+  class_agnostic_nms: true
+  box_units: pixels
+  min_area_fraction: 0.01
+depth_error:
+  scale_cv: 0.2
+)");
+  const RunConfig c = LoadRunConfig(path.string());
+  EXPECT_DOUBLE_EQ(c.depth.network.min_valid_weight, 0.25);
+  EXPECT_FALSE(c.depth.network.normalization.rgb);
+  EXPECT_DOUBLE_EQ(c.depth.network.normalization.mean[2], 0.406);
+  EXPECT_DOUBLE_EQ(c.depth.network.normalization.std[0], 0.229);
+  EXPECT_EQ(c.segmentation.yolo.classes, (std::vector<int>{0, 2}));
+  EXPECT_TRUE(c.segmentation.yolo.class_agnostic_nms);
+  EXPECT_EQ(c.segmentation.yolo.box_units, "pixels");
+  EXPECT_DOUBLE_EQ(c.segmentation.selfie.min_area_fraction, 0.01);
+  EXPECT_NE(c.depth_error_overrides, nullptr);
+}
+
+TEST(ConfigsTest, BadPerceptionValuesNameTheKey) {
+  const auto dir = dropd::testing::ScratchDir();
+  const auto mean = dropd::testing::WriteFile(dir / "mean.yaml",
+                                              "depth: {normalization: {mean: [0.5, 0.5]}}\n");
+  try {
+    LoadRunConfig(mean.string());
+    ADD_FAILURE() << "two-channel mean accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("depth.normalization.mean"), std::string::npos) << e.what();
+  }
+  const auto unknown =
+      dropd::testing::WriteFile(dir / "unknown.yaml", "depth_error: {scale_cvv: 0.1}\n");
+  try {
+    LoadRunConfig(unknown.string());
+    ADD_FAILURE() << "misspelt depth_error key accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("depth_error.scale_cvv"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace dropd::app
