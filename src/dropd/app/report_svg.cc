@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "dropd/eval/plot_range.h"
 #include "dropd/eval/svg_plot.h"
 
 namespace dropd::app {
@@ -19,28 +20,7 @@ constexpr const char* kAxisColour = "#444444";
 constexpr const char* kGridColour = "#e4e4e4";
 constexpr const char* kFont = "font-family=\"sans-serif\" font-size=\"11\"";
 
-struct Range {
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -std::numeric_limits<double>::infinity();
-  void Add(double v) {
-    if (!std::isfinite(v)) return;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  bool valid() const { return lo <= hi; }
-  double span() const { return hi - lo; }
-  void Widen(double min_span) {
-    if (span() >= min_span) return;
-    const double mid = 0.5 * (lo + hi);
-    lo = mid - 0.5 * min_span;
-    hi = mid + 0.5 * min_span;
-  }
-  void Pad(double fraction) {
-    const double pad = fraction * span();
-    lo -= pad;
-    hi += pad;
-  }
-};
+using Range = eval::PlotRange;
 
 std::string Num(double v, int decimals = 1) {
   if (std::fabs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;  // no "-0.0" labels

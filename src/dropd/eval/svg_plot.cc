@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "dropd/core/errors.h"
+#include "dropd/eval/plot_range.h"
 #include "dropd/io/atomic_file_writer.h"
 
 namespace dropd::eval {
@@ -23,21 +24,7 @@ constexpr double kMinRange = 1e-6;
 // Fraction of the data range left empty around the curves.
 constexpr double kPadding = 0.05;
 
-struct Range {
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -std::numeric_limits<double>::infinity();
-  void Add(double v) {
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  double span() const { return hi - lo; }
-  void Widen(double min_span) {
-    if (span() >= min_span) return;
-    const double mid = 0.5 * (lo + hi);
-    lo = mid - 0.5 * min_span;
-    hi = mid + 0.5 * min_span;
-  }
-};
+using Range = PlotRange;
 
 std::string Num(double v) {
   char buffer[32];
