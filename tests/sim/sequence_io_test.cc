@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <fstream>
 #include <iterator>
@@ -26,12 +27,52 @@ std::string ReadBytes(const fs::path& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// Mean absolute horizontal gradient of a grey image: ~0 for a flat image.
+double MeanGradient(const cv::Mat& gray) {
+  cv::Mat gx;
+  cv::Sobel(gray, gx, CV_32F, 1, 0);
+  return cv::mean(cv::abs(gx))[0];
+}
+
 int CountEntries(const fs::path& list) {
   std::ifstream in(list);
   std::string line;
   int n = 0;
   while (std::getline(in, line)) n += !line.empty() && line[0] != '#';
   return n;
+}
+
+// Forced tracking loss: the dropped-out frames have a flat (blank) or strongly blurred colour
+// image; depth, masks and groundtruth stay exact, and frames outside the range are untouched.
+TEST(SequenceIoTest, DropoutDegradesOnlyTheChosenColourImages) {
+  for (const FrameDropout mode : {FrameDropout::kBlank, FrameDropout::kBlur}) {
+    const bool blank = mode == FrameDropout::kBlank;
+    const fs::path dir = dropd::testing::ScratchDir() / (blank ? "blank" : "blur");
+    Scenario s = SmallScenario("static_room", 160, 120, 6);
+    s.dropout_start = 2;
+    s.dropout_frames = 3;
+    s.dropout_mode = mode;
+    GenerateSequence(&s, dir, false);
+    Scenario reference = SmallScenario("static_room", 160, 120, 6);
+    for (int i = 0; i < 6; ++i) {
+      const std::string name = std::to_string(s.TimestampOf(i)).substr(0, 17) + ".png";
+      const cv::Mat image = cv::imread((dir / "rgb" / name).string(), cv::IMREAD_GRAYSCALE);
+      ASSERT_FALSE(image.empty()) << name;
+      const double gradient = MeanGradient(image);
+      cv::Mat plain_gray;
+      cv::cvtColor(RenderFrame(&reference, i).image, plain_gray, cv::COLOR_BGR2GRAY);
+      const double plain = MeanGradient(plain_gray);
+      if (s.DroppedOut(i)) {
+        EXPECT_LT(gradient, blank ? 1e-9 : 0.2 * plain) << "frame " << i;
+      } else {
+        EXPECT_GT(gradient, 0.5 * plain) << "frame " << i;
+      }
+    }
+    EXPECT_EQ(CountEntries(dir / "depth.txt"), 6);
+  }
+  ScenarioOptions bad;
+  bad.dropout_frames = -1;
+  EXPECT_THROW(bad.Check(), ConfigError);
 }
 
 TEST(SequenceIoTest, WritesTheTumLayoutAndReadsBack) {
