@@ -4,7 +4,7 @@
 // and the peak memory. Markdown to stdout (recorded in docs/benchmarks.md).
 //
 //   frontend_bench [--clip DIR] [--depth fastdepth] [--masks yolo] [--keypoints keynet]
-//                  [--budgets 1000,2000,3000] [--threads 2] [--repeat 1]
+//                  [--budgets 1000,2000,3000] [--threads 2] [--repeat 1] [--dnn-threads 0]
 
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
@@ -43,14 +43,17 @@ struct Args {
   std::vector<int> budgets = {1000};
   int threads = 2;
   int repeat = 1;
+  int dnn_threads = 0;  // OpenCV DNN / libtorch threads per network, 0 = the library's default
 };
 
 void RunBudget(const Args& args, int budget) {
   dropd::io::TumRgbdReader reader(args.clip);
   dropd::perception::DepthEstimatorOptions depth_options;
   depth_options.model = args.depth;
+  depth_options.num_threads = args.dnn_threads;
   dropd::perception::SegmenterOptions seg_options;
   seg_options.model = args.masks;
+  seg_options.num_threads = args.dnn_threads;
   dropd::perception::KeypointOptions kp_options;
   kp_options.detector = args.keypoints;
   kp_options.budget = budget;
@@ -101,6 +104,8 @@ int main(int argc, char** argv) {
   app.add_option("--budgets", args.budgets, "feature budgets")->delimiter(',');
   app.add_option("--threads", args.threads, "front-end worker threads (0 = sequential)");
   app.add_option("--repeat", args.repeat, "passes over the clip");
+  app.add_option("--dnn-threads", args.dnn_threads,
+                 "threads inside each network (0 = library default; 1 avoids oversubscribing)");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);
   if (args.clip.empty()) {

@@ -32,9 +32,11 @@ namespace dropd::frontend {
 class Frontend {
  public:
   struct Options {
-    // Worker threads running the modules; 0 = sequential deterministic mode. 3 lets all three
-    // modules overlap; on 2 cores 2 is as fast and keeps one core's worth of slack.
-    int num_threads = 2;
+    // Worker threads running the modules; 0 = sequential deterministic mode. One per module even
+    // on two cores: with two, the third module waits for a free worker and the frame takes depth
+    // + segmentation end to end (150 ms vs 123 ms median on the fr1/xyz clip with FastDepth,
+    // Key.Net and YOLO at 320x256 on the 2-core machine, docs/benchmarks.md).
+    int num_threads = 3;
     int feature_budget = 1000;   // keypoints detected per frame (paper: 1000 / 2000 / 3000)
     bool keep_gray = true;       // FeatureFrame::gray (relocalisation, visualisation)
     bool keep_color = false;     // FeatureFrame::color (map point colours, reports)

@@ -2,7 +2,9 @@
 
 namespace dropd::slam {
 
-#if defined(__x86_64__) && defined(__GNUC__)
+// target_clones dispatches through an ifunc resolver that the dynamic loader runs before any
+// sanitizer runtime is initialised; ThreadSanitizer's instrumentation of it crashes at startup.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_THREAD__)
 #define DROPD_POPCNT_CLONES __attribute__((target_clones("popcnt", "default")))
 #else
 #define DROPD_POPCNT_CLONES
