@@ -8,6 +8,7 @@ dropd_add_test_suite(dropd_app_tests
     configs_test.cc
     dropd_cli.cc
     eval_command_test.cc
+    image_folder_run_test.cc
     relocalisation_test.cc
     report_test.cc
   LIBS
