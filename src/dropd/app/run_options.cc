@@ -14,7 +14,7 @@ void AddRunFlags(CLI::App* cmd, RunFlags* f) {
   cmd->add_option("--out", f->out, "Output folder")->capture_default_str();
   cmd->add_option("--depth", f->depth, "sensor | fastdepth | MODEL_PATH (.onnx/.pt) | simulated[:PRESET]");
   cmd->add_option("--keypoints", f->keypoints, "keynet | orb");
-  cmd->add_option("--masks", f->masks, "yolo | selfie | none | gt (rendered masks of synthetic sequences)");
+  cmd->add_option("--masks", f->masks, "yolo | selfie | none | gt (rendered masks of synthetic sequences) | a YOLO-seg .onnx/.pt");
   cmd->add_option("--features", f->features, "Feature budget per frame (e.g. 1000, 2000, 3000)");
   cmd->add_option("--camera", f->camera, "Camera preset (tum_fr1, tum_fr2, tum_fr3, tum_ros_default)");
   cmd->add_option("--depth-scale", f->depth_scale, "raw | global | map_consistent (back-end depth scale)");
