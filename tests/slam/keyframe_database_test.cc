@@ -16,19 +16,8 @@
 namespace dropd::slam {
 namespace {
 
-Descriptor RandomDescriptor(std::mt19937& rng) {
-  Descriptor d;
-  for (auto& w : d.words) w = (static_cast<uint64_t>(rng()) << 32) | rng();
-  return d;
-}
-
-Descriptor Flip(Descriptor d, int bits, std::mt19937& rng) {
-  for (int i = 0; i < bits; ++i) {
-    const int b = static_cast<int>(rng() % 256);
-    d.words[b >> 6] ^= uint64_t{1} << (b & 63);
-  }
-  return d;
-}
+using testing::Flip;
+using testing::RandomDescriptor;
 
 std::shared_ptr<const FeatureSet> FeaturesFrom(const std::vector<Descriptor>& descriptors) {
   auto set = std::make_shared<FeatureSet>();

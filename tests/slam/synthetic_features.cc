@@ -158,4 +158,18 @@ std::shared_ptr<const slam::Vocabulary> SyntheticVocabulary() {
   return vocabulary;
 }
 
+slam::Descriptor RandomDescriptor(std::mt19937& rng) {
+  slam::Descriptor d;
+  for (auto& w : d.words) w = (static_cast<uint64_t>(rng()) << 32) | rng();
+  return d;
+}
+
+slam::Descriptor Flip(slam::Descriptor d, int bits, std::mt19937& rng) {
+  for (int i = 0; i < bits; ++i) {
+    const int b = static_cast<int>(rng() % 256);
+    d.words[b >> 6] ^= uint64_t{1} << (b & 63);
+  }
+  return d;
+}
+
 }  // namespace dropd::testing

@@ -12,6 +12,7 @@
 #include "dropd/core/rigid3d.h"
 #include "dropd/frontend/feature_frame.h"
 #include "dropd/io/trajectory.h"
+#include "dropd/slam/descriptor.h"
 #include "dropd/slam/vocabulary.h"
 
 namespace dropd::testing {
@@ -58,6 +59,11 @@ class SyntheticWorld {
   std::vector<float> angles_;
   std::mt19937 rng_;
 };
+
+// A uniformly random 256-bit descriptor, and a copy of one with `bits` random bits flipped (the
+// same bit may be drawn twice).
+slam::Descriptor RandomDescriptor(std::mt19937& rng);
+slam::Descriptor Flip(slam::Descriptor d, int bits, std::mt19937& rng);
 
 // A small vocabulary (k = 10, L = 3) trained on frames of the default synthetic world, built once
 // per test process, so back-end tests get place recognition without the default vocabulary.

@@ -12,25 +12,15 @@
 #include "dropd/core/errors.h"
 #include "dropd/slam/binary_writer.h"
 #include "dropd/slam/checksummed_file.h"
+#include "synthetic_features.h"
 
 namespace dropd::slam {
 namespace {
 
 using ::testing::HasSubstr;
 
-Descriptor RandomDescriptor(std::mt19937& rng) {
-  Descriptor d;
-  for (auto& w : d.words) w = (static_cast<uint64_t>(rng()) << 32) | rng();
-  return d;
-}
-
-Descriptor Flip(Descriptor d, int bits, std::mt19937& rng) {
-  for (int i = 0; i < bits; ++i) {
-    const int b = static_cast<int>(rng() % 256);
-    d.words[b >> 6] ^= uint64_t{1} << (b & 63);
-  }
-  return d;
-}
+using testing::Flip;
+using testing::RandomDescriptor;
 
 // Documents made of noisy copies of a fixed set of prototype descriptors ("landmarks").
 struct Corpus {

@@ -186,10 +186,7 @@ std::vector<cv::KeyPoint> KeyNetDetector::Detect(const cv::Mat& gray, int budget
                   options_.level_budget_exponent);
   std::vector<cv::KeyPoint> keypoints =
       SelectAcrossLevels(candidates, quotas, gray.size(), options_.selection);
-  for (cv::KeyPoint& kp : keypoints) {
-    const cv::Mat& level = level_images[static_cast<std::size_t>(kp.octave)];
-    kp.angle = IntensityCentroidAngle(level, ImageToLevel(kp.pt, gray.size(), level.size()));
-  }
+  OrientOnLevels(level_images, gray.size(), &keypoints);
   return keypoints;
 }
 

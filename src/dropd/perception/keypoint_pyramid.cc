@@ -58,4 +58,12 @@ float IntensityCentroidAngle(const cv::Mat& level, const cv::Point2f& level_pt, 
   return degrees >= 360.0 ? 0.0f : static_cast<float>(degrees);
 }
 
+void OrientOnLevels(const std::vector<cv::Mat>& levels, cv::Size image_size,
+                    std::vector<cv::KeyPoint>* keypoints) {
+  for (cv::KeyPoint& kp : *keypoints) {
+    const cv::Mat& level = levels[static_cast<std::size_t>(kp.octave)];
+    kp.angle = IntensityCentroidAngle(level, ImageToLevel(kp.pt, image_size, level.size()));
+  }
+}
+
 }  // namespace dropd::perception

@@ -12,6 +12,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <vector>
+
 namespace dropd::perception {
 
 // ORB's BRIEF pattern covers a 31 x 31 patch at the keypoint's level.
@@ -29,5 +31,10 @@ cv::Size LevelSize(cv::Size image_size, double scale);
 // pixels outside the image are skipped. level: CV_8UC1 or CV_32FC1.
 float IntensityCentroidAngle(const cv::Mat& level, const cv::Point2f& level_pt,
                              int radius = kOrientationRadius);
+
+// Sets every keypoint's angle to the intensity-centroid angle on the level it was found on,
+// levels[kp.octave]; kp.pt is in the image_size grid.
+void OrientOnLevels(const std::vector<cv::Mat>& levels, cv::Size image_size,
+                    std::vector<cv::KeyPoint>* keypoints);
 
 }  // namespace dropd::perception

@@ -89,10 +89,7 @@ std::vector<cv::KeyPoint> OrbDetector::Detect(const cv::Mat& gray, int budget) {
                   options_.level_budget_exponent);
   std::vector<cv::KeyPoint> keypoints =
       SelectAcrossLevels(candidates, quotas, gray.size(), options_.selection);
-  for (cv::KeyPoint& kp : keypoints) {
-    const cv::Mat& level = levels[static_cast<std::size_t>(kp.octave)];
-    kp.angle = IntensityCentroidAngle(level, ImageToLevel(kp.pt, gray.size(), level.size()));
-  }
+  OrientOnLevels(levels, gray.size(), &keypoints);
   return keypoints;
 }
 

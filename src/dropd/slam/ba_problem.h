@@ -49,9 +49,9 @@ struct BaSettings {
   int num_threads = 1;
 };
 
+// What every BA solve reports; the local and global adjusters' statistics extend it.
 struct BaSummary {
   int depth_priors = 0;
-  int removed_observations = 0;
   double initial_cost = 0.0;
   double final_cost = 0.0;
   double solve_ms = 0.0;

@@ -26,12 +26,10 @@ GlobalBundleAdjustmentStats GlobalBundleAdjuster::Run(Map& map, const std::atomi
   settings.iterations_first = options_.iterations;
   settings.iterations_second = options_.iterations;
   settings.num_threads = options_.num_threads;
-  const BaSummary summary = SolveBaProblem(problem, camera_, settings, abort);
-  stats.solve_ms = summary.solve_ms;
-  stats.aborted = summary.aborted;
+  static_cast<BaSummary&>(stats) = SolveBaProblem(problem, camera_, settings, abort);
   stats.keyframes = static_cast<int>(problem.keyframes.size());
   stats.points = static_cast<int>(problem.points.size());
-  if (summary.aborted) return stats;
+  if (stats.aborted) return stats;
 
   std::lock_guard lock(map.mutex());
   std::unordered_map<KeyFrame*, PoseUpdate> updates;

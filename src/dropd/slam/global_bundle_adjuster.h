@@ -22,12 +22,10 @@ struct GlobalBundleAdjusterOptions {
   void Check() const;
 };
 
-struct GlobalBundleAdjustmentStats {
+struct GlobalBundleAdjustmentStats : BaSummary {
   int keyframes = 0;
   int points = 0;
   int removed_observations = 0;
-  double solve_ms = 0.0;
-  bool aborted = false;
 };
 
 class GlobalBundleAdjuster {

@@ -41,17 +41,12 @@ LocalBundleAdjustmentStats LocalBundleAdjuster::Run(Map& map, KeyFrame* keyframe
   settings.chi2_2d = options_.chi2_2d;
   settings.chi2_3d = options_.chi2_3d;
   settings.num_threads = options_.num_threads;
-  const BaSummary summary = SolveBaProblem(problem, camera_, settings, abort);
+  static_cast<BaSummary&>(stats) = SolveBaProblem(problem, camera_, settings, abort);
   std::lock_guard lock(map.mutex());
   stats.removed_observations = WriteBackBaProblem(problem, pyramid_);
   for (bool fixed : problem.fixed) (fixed ? stats.fixed_keyframes : stats.local_keyframes)++;
   stats.points = static_cast<int>(problem.points.size());
   stats.observations = static_cast<int>(problem.observations.size());
-  stats.depth_priors = summary.depth_priors;
-  stats.initial_cost = summary.initial_cost;
-  stats.final_cost = summary.final_cost;
-  stats.solve_ms = summary.solve_ms;
-  stats.aborted = summary.aborted;
   return stats;
 }
 

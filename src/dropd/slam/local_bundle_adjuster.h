@@ -13,6 +13,7 @@
 #include <atomic>
 
 #include "dropd/core/pinhole_camera.h"
+#include "dropd/slam/ba_problem.h"
 #include "dropd/slam/depth_noise_model.h"
 #include "dropd/slam/map.h"
 #include "dropd/slam/scale_pyramid.h"
@@ -31,17 +32,12 @@ struct LocalBundleAdjusterOptions {
   void Check() const;
 };
 
-struct LocalBundleAdjustmentStats {
+struct LocalBundleAdjustmentStats : BaSummary {
   int local_keyframes = 0;
   int fixed_keyframes = 0;
   int points = 0;
   int observations = 0;
-  int depth_priors = 0;
   int removed_observations = 0;
-  double initial_cost = 0.0;
-  double final_cost = 0.0;
-  double solve_ms = 0.0;
-  bool aborted = false;
 };
 
 class LocalBundleAdjuster {

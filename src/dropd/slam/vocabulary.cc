@@ -19,6 +19,25 @@ constexpr int kMaxLevels = 10;
 // Bytes of one node in the file: descriptor, first child, number of children, word.
 constexpr std::size_t kNodeBytes = 32 + sizeof(uint32_t) + sizeof(uint16_t) + sizeof(WordId);
 
+// Calls on_shared(weight in a, weight in b) for each word both sorted vectors hold: one linear
+// merge of the two arrays.
+template <typename OnShared>
+void ForEachSharedWord(const BowVector& a, const BowVector& b, OnShared on_shared) {
+  auto ia = a.begin();
+  auto ib = b.begin();
+  while (ia != a.end() && ib != b.end()) {
+    if (ia->first < ib->first) {
+      ++ia;
+    } else if (ib->first < ia->first) {
+      ++ib;
+    } else {
+      on_shared(ia->second, ib->second);
+      ++ia;
+      ++ib;
+    }
+  }
+}
+
 }  // namespace
 
 void VocabularyOptions::Check() const {
@@ -34,37 +53,13 @@ void VocabularyOptions::Check() const {
 
 double BowScore(const BowVector& a, const BowVector& b) {
   double score = 0.0;
-  auto ia = a.begin();
-  auto ib = b.begin();
-  while (ia != a.end() && ib != b.end()) {
-    if (ia->first < ib->first) {
-      ++ia;
-    } else if (ib->first < ia->first) {
-      ++ib;
-    } else {
-      score += std::min(ia->second, ib->second);
-      ++ia;
-      ++ib;
-    }
-  }
+  ForEachSharedWord(a, b, [&](double wa, double wb) { score += std::min(wa, wb); });
   return std::clamp(score, 0.0, 1.0);
 }
 
 int CommonWords(const BowVector& a, const BowVector& b) {
   int common = 0;
-  auto ia = a.begin();
-  auto ib = b.begin();
-  while (ia != a.end() && ib != b.end()) {
-    if (ia->first < ib->first) {
-      ++ia;
-    } else if (ib->first < ia->first) {
-      ++ib;
-    } else {
-      ++common;
-      ++ia;
-      ++ib;
-    }
-  }
+  ForEachSharedWord(a, b, [&](double, double) { ++common; });
   return common;
 }
 
