@@ -18,7 +18,7 @@ endforeach()
 # Simulator: render cost per frame and the statistics of the simulated depth presets.
 foreach(bench sim_render_bench sim_depth_error_bench)
   add_executable(${bench} ${bench}.cc)
-  target_link_libraries(${bench} PRIVATE dropd::sim CLI11::CLI11 dropd_compile_options)
+  target_link_libraries(${bench} PRIVATE dropd::sim dropd::perception CLI11::CLI11 dropd_compile_options)
   set_target_properties(${bench} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endforeach()
 
@@ -39,3 +39,12 @@ set_target_properties(frontend_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJE
 add_executable(backend_bench backend_bench.cc)
 target_link_libraries(backend_bench PRIVATE dropd::app CLI11::CLI11 dropd_compile_options)
 set_target_properties(backend_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Baseline of docs/results.md: OpenCV contrib's frame-to-frame RGB-D odometry on the same depth.
+find_package(OpenCV QUIET COMPONENTS rgbd)
+if(OpenCV_rgbd_FOUND)
+  add_executable(rgbd_odometry_baseline rgbd_odometry_baseline.cc)
+  target_link_libraries(rgbd_odometry_baseline PRIVATE dropd::perception dropd::io CLI11::CLI11
+                                                       opencv_rgbd dropd_compile_options)
+  set_target_properties(rgbd_odometry_baseline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()

@@ -14,6 +14,21 @@ if(DROPD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(DROPD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DROPD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  if(DROPD_SANITIZE OR DROPD_TSAN)
+    message(FATAL_ERROR "DROPD_FUZZ already adds ASan + UBSan; do not combine it with DROPD_SANITIZE/TSAN")
+  endif()
+  message(STATUS "DropD: building for libFuzzer with ASan + UBSan")
+  # Coverage instrumentation everywhere (fuzzer-no-link), so the fuzzer sees inside the libraries;
+  # only the fuzz targets link libFuzzer's main (fuzz/CMakeLists.txt). UB aborts instead of
+  # printing and going on, so the fuzzer records it as a crash.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(DROPD_TSAN)
   message(STATUS "DropD: building with ThreadSanitizer")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)

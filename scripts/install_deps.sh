@@ -9,6 +9,7 @@ PACKAGES=(
   libopencv-dev libopencv-contrib-dev opencv-doc
   libeigen3-dev libceres-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang-14 libclang-rt-14-dev
   libtorch-dev libopenblas0-pthread
   python3 python3-torch python3-onnx python3-numpy
   chromium

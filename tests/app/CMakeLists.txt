@@ -8,9 +8,12 @@ dropd_add_test_suite(dropd_app_tests
     configs_test.cc
     dropd_cli.cc
     eval_command_test.cc
+    hostile_input_test.cc
     image_folder_run_test.cc
     relocalisation_test.cc
     report_test.cc
+    run_signal_test.cc
+    suite_benchmark_test.cc
   LIBS
     dropd::app
     dropd::eval

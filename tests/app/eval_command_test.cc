@@ -13,6 +13,7 @@
 #include "dropd/core/resource_paths.h"
 #include "dropd/io/kitti_trajectory_io.h"
 #include "dropd/io/tum_trajectory_io.h"
+#include "eval/duplicate_stamps.h"
 #include "eval/synthetic_trajectory.h"
 #include "io/io_test_util.h"
 
@@ -150,6 +151,18 @@ TEST_F(EvalCommandTest, KittiFormatWithTimesFiles) {
   EXPECT_THAT(mismatch.err, HasSubstr("has 300 timestamps but"));
 }
 
+// TUM's fr2/desk ground truth repeats a stamp: accepted with a warning, the later pose is used.
+TEST_F(EvalCommandTest, GroundTruthWithRepeatedStampsUsesTheLaterPose) {
+  const auto gt_path =
+      WriteFile(dir_ / "gt_dup.txt", dropd::testing::TumTextWithDuplicates(gt_, 50, false));
+  const RunResult r = RunDropd(EvalArgs(gt_path, gt_path_, "--align none --json"), dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["pairs"], 300);
+  EXPECT_LT(j["ate_rmse"].get<double>(), 1e-6);
+  EXPECT_THAT(r.err, HasSubstr("gt_dup.txt: 6 duplicate timestamp(s)"));
+}
+
 // Every bad input: exit code 2, a message naming the file (and line) and the problem, no plot,
 // no temporary file left behind.
 TEST_F(EvalCommandTest, BadInputExitsWithCode2AndWritesNothing) {
@@ -168,8 +181,6 @@ TEST_F(EvalCommandTest, BadInputExitsWithCode2AndWritesNothing) {
       {"fields", "# x\n1305031102.0 1 2 3 0 0 1\n", "fields.txt:2: expected 8 fields"},
       {"number", "1305031102.0 1 2 abc 0 0 0 1\n", "number.txt:1: tz 'abc' is not a number"},
       {"nan", "1305031102.0 1 2 3 0 0 0 nan\n", "nan.txt:1: qw 'nan' is not finite"},
-      {"duplicate", "1305031102.0 1 2 3 0 0 0 1\n1305031102.0 1 2 3 0 0 0 1\n",
-       "duplicate.txt:2: duplicate timestamp"},
       {"unordered", "1305031103.0 1 2 3 0 0 0 1\n1305031102.0 1 2 3 0 0 0 1\n",
        "unordered.txt:2: timestamps are not increasing"},
       {"disjoint", "1.0 1 2 3 0 0 0 1\n2.0 1 2 4 0 0 0 1\n3.0 1 3 3 0 0 0 1\n",

@@ -45,3 +45,15 @@ std::string MissingMessage(const char* variable, const std::string& relative);
   DROPD_REQUIRE_RESOURCE(var, ModelPath, "DROPD_MODELS", relative)
 #define DROPD_REQUIRE_DATA(var, relative) \
   DROPD_REQUIRE_RESOURCE(var, DataPath, "DROPD_DATA", relative)
+
+// In the #else branch of `#ifdef DROPD_HAVE_TORCH`: the libtorch code paths were not built, so
+// their tests cannot run. Skips with the reason outside CI; with CI=true it is a failure, as for a
+// missing model, so CI cannot go green without running them.
+#define DROPD_REQUIRE_LIBTORCH_BUILD()                                                       \
+  do {                                                                                       \
+    const std::string message =                                                              \
+        "DropD was built without libtorch (DROPD_WITH_TORCH=OFF or libtorch not found), so " \
+        "the TorchScript tests cannot run";                                                  \
+    if (::dropd::testing::InCi()) FAIL() << message;                                         \
+    GTEST_SKIP() << message;                                                                 \
+  } while (false)

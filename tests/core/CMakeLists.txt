@@ -3,6 +3,7 @@ dropd_add_test_suite(dropd_core_tests
     bounded_queue_test.cc
     camera_test.cc
     lie_test.cc
+    regular_file_test.cc
     statistics_test.cc
     thread_pool_test.cc
     yaml_reader_test.cc

@@ -104,5 +104,50 @@ TEST(PinholeCameraTest, CheckRejectsBadValues) {
   EXPECT_NO_THROW(CameraPreset("tum_fr1").Check());
 }
 
+// The key a ConfigError names, or "<no exception>".
+std::string RejectedKey(const PinholeCamera& camera) {
+  try {
+    camera.Check();
+  } catch (const ConfigError& e) {
+    return e.key();
+  }
+  return "<no exception>";
+}
+
+TEST(PinholeCameraTest, CheckRejectsImplausibleIntrinsics) {
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, 480, 500, 500, 99999, 240)), "camera.cx");
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, 480, 500, 500, 320, -1e4)), "camera.cy");
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, 480, 500, INFINITY, 320, 240)), "camera.fy");
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, -480, 500, 500, 320, 240)), "camera.height");
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, 480, 500, 500, 320, 240, {1e6, 0, 0, 0, 0})),
+            "camera.k1");
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, 480, 500, 500, 320, 240, {0, 0, 0, -11, 0})),
+            "camera.p2");
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, 480, 500, 500, 320, 240, {0, 0, 0, 0, NAN})),
+            "camera.k3");
+  try {
+    PinholeCamera(640, 480, 500, 500, 99999, 240).Check();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("99999 is outside the image (size 640 px"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(PinholeCameraTest, CheckAcceptsValuesAtTheBounds) {
+  // The margin is a quarter of the image: -160..800 for cx and -120..600 for cy at 640x480.
+  const double k = PinholeCamera::kMaxDistortionCoefficient;
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, 480, 500, 500, -160, 600, {k, -k, k, -k, k})),
+            "<no exception>");
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, 480, 500, 500, 800, -120)), "<no exception>");
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, 480, 500, 500, 800.5, 240)), "camera.cx");
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, 480, 500, 500, 320, -120.5)), "camera.cy");
+  EXPECT_EQ(RejectedKey(PinholeCamera(640, 480, 500, 500, 320, 240, {0, 0, 0, 0, k * 1.01})),
+            "camera.k3");
+  for (const char* preset : {"tum_fr1", "tum_fr2", "tum_fr3", "tum_ros_default"}) {
+    EXPECT_EQ(RejectedKey(CameraPreset(preset)), "<no exception>") << preset;
+  }
+}
+
 }  // namespace
 }  // namespace dropd

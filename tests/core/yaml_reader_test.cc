@@ -56,6 +56,32 @@ TEST(YamlReaderTest, OpenCvHeaderAndMatrixTagsAreAccepted) {
   EXPECT_EQ(reader.Get<int>("T.rows"), 1);
 }
 
+// What `text` is rejected with, or "<no exception>".
+std::string Utf8Error(const std::string& text) {
+  try {
+    YamlReader::FromString(text, "u8.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "<no exception>";
+}
+
+// The fuzzer's find: a class name with Latin-1 bytes passed the loader and made the metrics.json
+// writer throw. Text that is not UTF-8 is rejected when the file is read, naming key and line.
+TEST(YamlReaderTest, KeysAndValuesMustBeUtf8) {
+  const auto reader = YamlReader::FromString(
+      "ok: \"caf\xc3\xa9 \xe6\x9d\xb1 \xf0\x9f\x98\x80\"\nn: 3\n# comment: caf\xe9\n", "u8.yaml");
+  EXPECT_EQ(reader.Get<std::string>("ok"), "caf\xc3\xa9 \xe6\x9d\xb1 \xf0\x9f\x98\x80");
+  EXPECT_EQ(Utf8Error("a: 1\nname: caf\xe9\n"), "u8.yaml:2: 'name': text is not valid UTF-8");
+  EXPECT_EQ(Utf8Error("masking:\n  dynamic_classes: [person, \"p\x93n\"]\n"),
+            "u8.yaml:2: 'masking.dynamic_classes': text is not valid UTF-8");
+  EXPECT_EQ(Utf8Error("slam:\n  k\xff: 1\n"), "u8.yaml:2: 'slam': text is not valid UTF-8");
+  for (const char* bad : {"\xc0\xaf", "\xed\xa0\x80", "\xe6\x9d", "\xf4\x90\x80\x80", "\x80"}) {
+    EXPECT_NE(Utf8Error(std::string("v: \"") + bad + "\"\n"), "<no exception>")
+        << "overlong, surrogate, cut, past U+10FFFF or stray continuation byte";
+  }
+}
+
 TEST(YamlReaderTest, MissingFileAndSyntaxErrors) {
   EXPECT_THROW(YamlReader::FromFile("/nonexistent/x.yaml"), InputError);
   const auto dir = testing::ScratchDir();

@@ -4,6 +4,7 @@ dropd_add_test_suite(dropd_eval_tests
   SOURCES
     ate_test.cc
     depth_metrics_test.cc
+    duplicate_groundtruth_test.cc
     real_groundtruth_test.cc
     rpe_test.cc
     svg_plot_test.cc

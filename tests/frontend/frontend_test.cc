@@ -231,7 +231,14 @@ TEST(FrontendTest, DegradesGracefullyWhenModulesFail) {
 
 TEST(FrontendTest, RejectsMismatchedImagesAndMissingModules) {
   auto frontend = MakeFrontend({});
-  EXPECT_THROW(frontend->Process(TexturedFrame({320, 240})), InputError);
+  // A frame of another size is skipped like an unreadable one, with its file named.
+  io::InputFrame small = TexturedFrame({320, 240});
+  small.image_path = "rgb/small.png";
+  const FeatureFrame skipped = frontend->Process(small);
+  EXPECT_FALSE(skipped.ok());
+  EXPECT_NE(skipped.error.find("rgb/small.png: image is 320x240 but the camera is 640x480"),
+            std::string::npos)
+      << skipped.error;
   Frontend::Options options;
   EXPECT_THROW(
       Frontend(Fr1Camera(), nullptr, std::make_unique<GridDetector>(), nullptr, {}, options),

@@ -102,6 +102,27 @@ TEST(CalibrationYamlTest, InvalidValuesUnknownKeysAndMissingCamera) {
   EXPECT_THAT(ConfigErrorOf(negative_factor), HasSubstr("'depth_factor': must be positive (at "));
 }
 
+TEST(CalibrationYamlTest, ImplausibleIntrinsicsNameKeyFileAndLine) {
+  std::string far_cx = kDocumentedExample;
+  far_cx.replace(far_cx.find("cx: 319.5"), 9, "cx: 99999");
+  const std::string cx_message = ConfigErrorOf(far_cx);
+  EXPECT_THAT(cx_message, HasSubstr("'camera.cx': 99999 is outside the image"));
+  EXPECT_THAT(cx_message, HasSubstr("calibration.yaml:6"));
+  std::string huge_k1 = kDocumentedExample;
+  huge_k1.replace(huge_k1.find("k1: 0.0"), 7, "k1: 1e6");
+  const std::string k1_message = ConfigErrorOf(huge_k1);
+  EXPECT_THAT(k1_message, HasSubstr("'camera.k1': 1e+06 is implausible"));
+  EXPECT_THAT(k1_message, HasSubstr("calibration.yaml:8"));
+  // A block under another prefix reports its own key.
+  const std::string nested = ErrorMessage<ConfigError>([] {
+    ReadCameraBlock(YamlReader::FromString("rig:\n  cam: {width: 64, height: 48, fx: 50, fy: 50, "
+                                           "cx: 32, cy: 24, k2: -20}\n",
+                                           "rig.yaml"),
+                    "rig.cam");
+  });
+  EXPECT_THAT(nested, HasSubstr("'rig.cam.k2': -20 is implausible"));
+}
+
 TEST(CalibrationYamlTest, MissingFileAndInvalidYamlAreInputErrors) {
   const auto dir = dropd::testing::ScratchDir();
   EXPECT_THROW(ReadCalibrationYaml(dir / "none.yaml"), InputError);

@@ -123,5 +123,22 @@ TEST(OrbSlamSettingsTest, RejectsOtherCameraModelsAndMissingIntrinsics) {
   EXPECT_THROW(ReadOrbSlamSettings(dropd::testing::ScratchDir() / "none.yaml"), InputError);
 }
 
+TEST(OrbSlamSettingsTest, ImplausibleIntrinsicsNameTheFilesKey) {
+  std::string far_cx = kV1Style;
+  far_cx.replace(far_cx.find("320.1"), 5, "99999");
+  const std::string cx_message =
+      ErrorMessage<ConfigError>([&] { ReadOrbSlamSettings(Write(far_cx)); });
+  EXPECT_THAT(cx_message, HasSubstr("'Camera1.cx': 99999 is outside the image (size 1280 px"));
+  EXPECT_THAT(cx_message, HasSubstr("settings.yaml:6"));
+  std::string huge_k1 = kOldStyle;
+  huge_k1.replace(huge_k1.find("0.262383"), 8, "1000000");
+  EXPECT_THAT(ErrorMessage<ConfigError>([&] { ReadOrbSlamSettings(Write(huge_k1)); }),
+              HasSubstr("'Camera.k1': 1e+06 is implausible"));
+  std::string zero_height = kV1Style;
+  zero_height.replace(zero_height.find("Camera.height: 720"), 18, "Camera.height: 0");
+  EXPECT_THAT(ErrorMessage<ConfigError>([&] { ReadOrbSlamSettings(Write(zero_height)); }),
+              HasSubstr("'Camera.height': must be positive"));
+}
+
 }  // namespace
 }  // namespace dropd::io

@@ -91,11 +91,41 @@ TEST(TumTrajectoryIoTest, RejectsUnparsableNanAndInfinity) {
   EXPECT_THAT(ReadInvalid("1.0 1 2 3 0 0 0 0\n"), HasSubstr("traj.txt:1: quaternion"));
 }
 
-TEST(TumTrajectoryIoTest, RejectsDuplicateAndDecreasingTimestamps) {
-  EXPECT_THAT(ReadInvalid("1.0 1 2 3 0 0 0 1\n1.0 1 2 3 0 0 0 1\n"),
-              HasSubstr("traj.txt:2: duplicate timestamp 1.000000 (also on line 1)"));
+TEST(TumTrajectoryIoTest, DuplicateTimestampKeepsTheLaterPose) {
+  // Shaped like TUM's fr2/desk ground truth: a stamp repeated on consecutive lines, with comments
+  // and blank lines around and between them.
+  const auto path = WriteFile(dropd::testing::ScratchDir() / "gt.txt",
+                              "# ground truth trajectory\n# timestamp tx ty tz qx qy qz qw\n"
+                              "1.0 1 0 0 0 0 0 1\n\n2.0 2 0 0 0 0 0 1\n# repeated stamp\n"
+                              "2.0 5 6 7 0 0 1 0\n   \n3.0 3 0 0 0 0 0 1\n3.0 8 0 0 0 0 0 1\n"
+                              "3.0 9 0 0 0 0 0 1\n4.0 4 0 0 0 0 0 1\n");
+  const Trajectory t = ReadTumTrajectory(path);
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(t[0].timestamp, 1.0);
+  EXPECT_EQ(t[1].timestamp, 2.0);
+  EXPECT_EQ(t[1].T_world_cam.translation(), Vec3d(5, 6, 7));
+  EXPECT_DOUBLE_EQ(t[1].T_world_cam.rotation().z(), 1.0);
+  EXPECT_EQ(t[2].timestamp, 3.0);
+  EXPECT_EQ(t[2].T_world_cam.translation(), Vec3d(9, 0, 0));  // the last of three
+  EXPECT_EQ(t[3].T_world_cam.translation(), Vec3d(4, 0, 0));
+  // What the reader returns is a valid trajectory again: the writer accepts it.
+  EXPECT_NO_THROW(WriteTumTrajectory(dropd::testing::ScratchDir() / "out.txt", t));
+}
+
+TEST(TumTrajectoryIoTest, DuplicateTimestampIsStillParsedStrictly) {
+  EXPECT_THAT(ReadInvalid("1.0 1 2 3 0 0 0 1\n1.0 1 2 x 0 0 0 1\n"),
+              HasSubstr("traj.txt:2: tz 'x' is not a number"));
+  EXPECT_THAT(ReadInvalid("1.0 1 2 3 0 0 0 1\n1.0 1 2 3 0 0 0 0\n"),
+              HasSubstr("traj.txt:2: quaternion"));
+}
+
+TEST(TumTrajectoryIoTest, RejectsDecreasingTimestamps) {
   EXPECT_THAT(ReadInvalid("2.0 1 2 3 0 0 0 1\n# c\n1.0 1 2 3 0 0 0 1\n"),
               HasSubstr("traj.txt:3: timestamps are not increasing"));
+  // After a duplicate the comparison is with the stamp that was kept, and its line.
+  EXPECT_THAT(ReadInvalid("2.0 1 2 3 0 0 0 1\n2.0 1 2 3 0 0 0 1\n1.0 1 2 3 0 0 0 1\n"),
+              HasSubstr("traj.txt:3: timestamps are not increasing: 1.000000 comes after 2.000000 "
+                        "(line 2)"));
 }
 
 TEST(TumTrajectoryIoTest, RejectsMissingAndEmptyFiles) {

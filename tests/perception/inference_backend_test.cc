@@ -172,6 +172,8 @@ TEST(TorchScriptBackendTest, CudaWithoutCudaGivesConfigError) {
     EXPECT_EQ(e.key(), "backend.device");
   }
 }
+#else
+TEST(TorchScriptBackendTest, NeedsALibtorchBuild) { DROPD_REQUIRE_LIBTORCH_BUILD(); }
 #endif
 
 }  // namespace

@@ -108,9 +108,7 @@ TEST(TorchScriptDepthTest, DummyRunCatchesAnIncompatibleModel) {
   EXPECT_THROW(NetworkDepthEstimator estimator(options), ModelError);
 }
 #else
-TEST(TorchScriptDepthTest, SkippedWithoutLibtorch) {
-  GTEST_SKIP() << "DropD was built without libtorch (DROPD_WITH_TORCH=OFF or libtorch-dev missing)";
-}
+TEST(TorchScriptDepthTest, NeedsALibtorchBuild) { DROPD_REQUIRE_LIBTORCH_BUILD(); }
 #endif
 
 }  // namespace

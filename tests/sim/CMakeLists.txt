@@ -9,9 +9,11 @@ dropd_add_test_suite(dropd_sim_tests
     motion_test.cc
     people_test.cc
     perception_adapters_test.cc
+    photo_test.cc
     rasterizer_test.cc
     sequence_io_test.cc
     sim_test_util.cc
+    structured_depth_error_test.cc
   LIBS
     dropd::sim
     opencv_features2d

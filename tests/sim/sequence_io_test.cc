@@ -179,7 +179,7 @@ TEST(SequenceIoTest, ScenarioOptionsAreChecked) {
   o.name = "static_room";
   o.width = 4;
   EXPECT_THROW(MakeScenario(o), ConfigError);
-  EXPECT_EQ(ScenarioNames().size(), 7u);
+  EXPECT_EQ(ScenarioNames().size(), 13u);  // 7 procedural, 6 photo_* (photo_scenarios.h)
 }
 
 }  // namespace

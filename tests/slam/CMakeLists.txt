@@ -2,7 +2,9 @@ dropd_add_test_suite(dropd_slam_tests
   SOURCES
     ba_residuals_test.cc
     binary_io_test.cc
+    depth_reliability_estimator_test.cc
     depth_scale_estimator_test.cc
+    structured_depth_test.cc
     keyframe_database_test.cc
     local_bundle_adjuster_test.cc
     loop_closer_test.cc
@@ -15,4 +17,5 @@ dropd_add_test_suite(dropd_slam_tests
     vocabulary_cache_test.cc
     vocabulary_test.cc
   LIBS
-    dropd::slam)
+    dropd::slam
+    dropd::eval)

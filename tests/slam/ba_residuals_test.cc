@@ -84,6 +84,23 @@ TEST(BaResidualsTest, ReprojectionDepthJacobiansAndValue) {
   EXPECT_NEAR(r[2], (p.z() - 1.9) / 0.05, 1e-12);
 }
 
+TEST(BaResidualsTest, DepthPriorJacobiansAndValueMatchTheJointDepthRow) {
+  const Quatd q = so3::ExpQuat(Vec3d(0.25, -0.15, 0.05));
+  const double pose[7] = {q.x(), q.y(), q.z(), q.w(), 0.2, -0.1, 0.4};
+  const double point[3] = {-0.4, 0.3, 2.5};
+  const DepthPriorCost cost(2.7, 1.0 / 0.3);
+  CheckJacobians(cost, pose, point, 1);
+  // Same value as the depth row of the joint residual it replaces in the split loss.
+  const ReprojectionDepthCost joint(Vec2d(300.0, 260.0), 1.0, 2.7, 1.0 / 0.3, 525.0, 520.0, 319.5, 239.5);
+  double r[1], rj[3];
+  const double* params[2] = {pose, point};
+  cost.Evaluate(params, r, nullptr);
+  joint.Evaluate(params, rj, nullptr);
+  EXPECT_NEAR(r[0], rj[2], 1e-12);
+  const Vec3d p = q * Vec3d(point[0], point[1], point[2]) + Vec3d(pose[4], pose[5], pose[6]);
+  EXPECT_NEAR(r[0], (p.z() - 2.7) / 0.3, 1e-12);
+}
+
 TEST(BaResidualsTest, PoseManifoldIsTheLeftSe3Perturbation) {
   const PoseManifold manifold;
   const Rigid3d T(so3::ExpQuat(Vec3d(0.2, -0.1, 0.3)), Vec3d(1.0, 2.0, 3.0));

@@ -73,6 +73,51 @@ TEST(PoseOptimizerTest, RecoversKnownPoseWithNoiseAndOutliers) {
   EXPECT_EQ(result.num_inliers, static_cast<int>(observations.size()) - flagged_true - flagged_false);
 }
 
+// A third of the matches sit on a "poster" (a landscape photo) whose predicted depth is 60 % too far, consistently (a
+// shape error, not noise), the rest have network-grade depth noise. The joint loss must trade the
+// poster's depth against its reprojections and drops the poster's good matches as outliers; the
+// split loss keeps every match, switches only the poster's depth priors off and lands closer.
+TEST(PoseOptimizerTest, SplitDepthLossKeepsMatchesWhoseNetworkDepthIsWrong) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(-1.5, 1.5), uz(1.5, 4.0);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const Rigid3d T_true(so3::ExpQuat(Vec3d(-0.04, 0.08, 0.03)), Vec3d(-0.1, 0.05, 0.2));
+  std::vector<PoseObservation> observations;
+  std::vector<bool> on_poster;
+  for (int i = 0; i < 300; ++i) {
+    const bool poster = i % 3 == 0;
+    const Vec3d p_cam = poster ? Vec3d(ux(rng) * 0.4 - 0.8, ux(rng) * 0.4, 2.0 + 0.02 * noise(rng))
+                               : Vec3d(ux(rng), ux(rng) * 0.75, uz(rng));
+    PoseObservation obs;
+    obs.point_world = T_true.Inverse() * p_cam;
+    obs.pixel = kCamera.ProjectUndistorted(p_cam) + 0.5 * Vec2d(noise(rng), noise(rng));
+    obs.depth = p_cam.z() * (poster ? 1.6 : 1.0 + 0.04 * noise(rng));
+    obs.inv_sigma_depth = 1.0 / (0.12 * obs.depth);
+    observations.push_back(obs);
+    on_poster.push_back(poster);
+  }
+  PoseOptimizerOptions joint_options;
+  PoseOptimizerOptions split_options;
+  split_options.split_depth = true;
+  Vec6d offset;
+  offset << 0.04, -0.03, 0.05, 0.02, -0.02, 0.01;
+  const Rigid3d start = Rigid3d::Exp(offset) * T_true;
+  const auto joint = PoseOptimizer(joint_options, kCamera).Optimize(start, observations);
+  const auto split = PoseOptimizer(split_options, kCamera).Optimize(start, observations);
+  int split_poster_depth_off = 0, split_poster_rejected = 0, joint_poster_rejected = 0;
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    if (!on_poster[i]) continue;
+    split_poster_depth_off += split.depth_outliers[i];
+    split_poster_rejected += split.outliers[i];
+    joint_poster_rejected += joint.outliers[i];
+  }
+  EXPECT_GE(split_poster_depth_off, 90);  // of 100: 1.2 m at 3.2 m is 3.1 sigma
+  EXPECT_LE(split_poster_rejected, 10);   // reprojections kept (~5 % by the chi-square bound)
+  EXPECT_GE(joint_poster_rejected, 60);   // the joint kernel throws the good matches away
+  EXPECT_LT(split.T_cam_world.DistanceTo(T_true), 0.01);
+  EXPECT_LE(split.T_cam_world.DistanceTo(T_true), joint.T_cam_world.DistanceTo(T_true));
+}
+
 TEST(PoseOptimizerTest, OptionsCheckNamesKey) {
   PoseOptimizerOptions options;
   options.chi2_2d = -1.0;

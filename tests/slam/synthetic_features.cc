@@ -85,8 +85,8 @@ frontend::FeatureFrame SyntheticWorld::Observe(std::size_t index, const io::Stam
   frontend::FeatureFrame frame;
   frame.index = index;
   frame.timestamp = pose.timestamp;
-  frame.depth_is_sensor = true;
-  frame.depth_source = "synthetic";
+  frame.depth_is_sensor = !options_.depth_model;
+  frame.depth_source = options_.depth_model ? "synthetic network" : "synthetic";
   const Rigid3d T_cam_world = pose.T_world_cam.Inverse();
   std::normal_distribution<double> pixel_noise(0.0, options_.pixel_noise);
   std::normal_distribution<double> depth_noise(0.0, 1.0);
@@ -114,7 +114,8 @@ frontend::FeatureFrame SyntheticWorld::Observe(std::size_t index, const io::Stam
     frame.keypoints.emplace_back(cv::Point2f(static_cast<float>(px.x()), static_cast<float>(px.y())),
                                  7.0f, angles_[i], 1.0f, 0);
     frame.undistorted.push_back(px);
-    const double depth = p.z() * (1.0 + options_.depth_noise_rel * depth_noise(rng_));
+    const double z = options_.depth_model ? options_.depth_model(points_[i], p) : p.z();
+    const double depth = z * (1.0 + options_.depth_noise_rel * depth_noise(rng_));
     frame.depths.push_back(depth);
     frame.points_cam.push_back(camera_.BackprojectUndistorted(px, depth));
     rows.push_back(d);

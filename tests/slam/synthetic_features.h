@@ -5,6 +5,7 @@
 // produces the front end's FeatureFrames directly, so tracking and mapping are tested without
 // images or networks, against exactly known poses.
 
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct SyntheticWorldOptions {
   // places: appearance alone then suggests false loops everywhere.
   bool twin_descriptors = false;
   uint32_t seed = 42;
+  // A monocular network instead of a sensor: each keypoint reports depth_model(p_world, p_cam)
+  // (before depth_noise_rel) and frames are marked depth_is_sensor = false. Empty = sensor.
+  std::function<double(const Vec3d& p_world, const Vec3d& p_cam)> depth_model;
 };
 
 class SyntheticWorld {

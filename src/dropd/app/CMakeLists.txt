@@ -15,6 +15,7 @@ dropd_add_layer(app
     eval_command.cc
     inspect_command.cc
     interrupt_handler.cc
+    output_folder.cc
     paper_results.cc
     perception_config.cc
     pipeline.cc
@@ -32,6 +33,8 @@ dropd_add_layer(app
     run_session.cc
     sim_command.cc
     slam_config.cc
+    suite_benchmark.cc
+    suite_command.cc
     tum_benchmark.cc
     vocab_command.cc
   DEPS

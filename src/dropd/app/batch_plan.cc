@@ -6,6 +6,7 @@
 #include <set>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/regular_file.h"
 
 namespace dropd::app {
 namespace {
@@ -106,7 +107,7 @@ std::vector<BatchJob> ExpandRepeats(const BatchJob& job, int repeat, const fs::p
 std::vector<BatchJob> ReadBatchPlan(const fs::path& plan_file, const fs::path& out_root) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(plan_file.string());
+    root = YAML::Load(ReadRegularFile(plan_file, kMaxConfigFileBytes));
   } catch (const YAML::Exception& e) {
     throw InputError(plan_file.string(), std::string("cannot read plan: ") + e.what());
   }

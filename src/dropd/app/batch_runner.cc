@@ -22,6 +22,7 @@
 
 #include "dropd/core/assert.h"
 #include "dropd/core/errors.h"
+#include "dropd/core/regular_file.h"
 #include "dropd/io/atomic_file_writer.h"
 
 extern char** environ;
@@ -152,7 +153,7 @@ std::string ApplyConfigOverrides(const fs::path& base_config,
   YAML::Node root(YAML::NodeType::Map);
   if (!base_config.empty()) {
     try {
-      root = YAML::LoadFile(base_config.string());
+      root = YAML::Load(ReadRegularFile(base_config, kMaxConfigFileBytes));
     } catch (const YAML::Exception& e) {
       throw InputError(base_config.string(), std::string("cannot read config: ") + e.what());
     }
@@ -196,7 +197,8 @@ BatchJobResult BatchRunner::RunOne(const BatchJob& job) const {
   } else if (!job.base_config.empty()) {
     argv.insert(argv.end(), {"--config", job.base_config.string()});
   }
-  argv.insert(argv.end(), {"--out", job.out_dir.string()});
+  // The job owns its folder: a rerun replaces whatever an earlier, unfinished attempt left there.
+  argv.insert(argv.end(), {"--out", job.out_dir.string(), "--overwrite"});
   const auto start = std::chrono::steady_clock::now();
   try {
     result.exit_code = SpawnAndWait(argv, job.out_dir / kLogFile);

@@ -1,6 +1,7 @@
 // `dropd bench tum`: the paper's TUM RGB-D benchmark on whatever sequences a folder holds (see
 // tum_benchmark.h), N runs each through BatchRunner, tables to stdout, OUT/results.md and
-// OUT/results.json. Failed runs are table entries ("X"), not errors; rerunning resumes.
+// OUT/results.json. Failed runs are table entries ("X"), not errors, unless every run failed (exit
+// 1); rerunning resumes.
 
 #include <spdlog/spdlog.h>
 
@@ -42,6 +43,18 @@ std::vector<std::string> SplitCommas(const std::string& text) {
   return parts;
 }
 
+// Some failed runs are table entries ("X"); when every run failed there is no benchmark at all.
+constexpr int kExitEveryRunFailed = 1;
+
+bool AllFailed(const std::vector<BatchJobResult>& results) {
+  for (const BatchJobResult& r : results) {
+    if (r.status != BatchJobResult::Status::kFailed) return false;
+  }
+  spdlog::error("bench: all {} run(s) failed; the first: {}", results.size(),
+                results.empty() ? std::string("none planned") : results.front().error);
+  return true;
+}
+
 int RunBenchTum(const BenchArgs& args) {
   if (args.runs < 1) throw ConfigError("--runs", "must be >= 1");
   BenchOptions options;
@@ -57,6 +70,11 @@ int RunBenchTum(const BenchArgs& args) {
   if (!args.config.empty()) options.config_file = std::filesystem::absolute(args.config);
   const SequenceScan scan = ScanTumRoot(std::filesystem::absolute(args.root));
   for (const std::string& note : scan.missing) spdlog::info("bench: {}", note);
+  if (scan.sequences.empty()) {
+    throw InputError(args.root,
+                     "holds no TUM RGB-D sequence (a folder with rgb.txt directly "
+                     "under --root, e.g. rgbd_dataset_freiburg1_xyz)");
+  }
   spdlog::info("bench: {} sequence(s) x {} configuration(s) x {} run(s)", scan.sequences.size(),
                options.configs.size(), options.runs);
   const std::filesystem::path out = std::filesystem::absolute(args.out);
@@ -72,7 +90,7 @@ int RunBenchTum(const BenchArgs& args) {
                           BenchResultsToJson(scan, options, bench).dump(2) + "\n");
   std::printf("%s", markdown.c_str());
   spdlog::info("bench: tables in {}", (out / "results.md").string());
-  return 0;
+  return AllFailed(results) ? kExitEveryRunFailed : 0;
 }
 
 }  // namespace
@@ -101,6 +119,7 @@ void AddBenchCommand(CLI::App& app, CommandRunner* runner) {
   tum->add_flag("--sequential", args->sequential, "Deterministic single-threaded runs");
   tum->add_flag("--no-resume", args->no_resume, "Rerun jobs that already finished");
   tum->callback([runner, args] { *runner = [args] { return RunBenchTum(*args); }; });
+  AddBenchSuiteCommand(bench, runner);  // suite_command.cc
 }
 
 }  // namespace dropd::app

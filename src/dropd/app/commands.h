@@ -20,6 +20,8 @@ void AddInspectCommand(CLI::App& app, CommandRunner* runner);
 void AddVocabCommand(CLI::App& app, CommandRunner* runner);
 void AddBatchCommand(CLI::App& app, CommandRunner* runner);
 void AddBenchCommand(CLI::App& app, CommandRunner* runner);
+// `dropd bench suite`, a subcommand of `bench` (suite_command.cc).
+void AddBenchSuiteCommand(CLI::App* bench, CommandRunner* runner);
 void AddAblateCommand(CLI::App& app, CommandRunner* runner);
 void AddDemoCommand(CLI::App& app, CommandRunner* runner);
 void AddReportCommand(CLI::App& app, CommandRunner* runner);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "dropd/app/commands.h"
+#include "dropd/app/interrupt_handler.h"
 #include "dropd/app/run_job.h"
 #include "dropd/core/resource_paths.h"
 #include "dropd/sim/scenario.h"
@@ -125,7 +126,7 @@ int RunDemo(const DemoArgs& args) {
     summary += " (set DROPD_MODELS and DROPD_DATA, docs/models.md)\n";
   }
   std::printf("%s", summary.c_str());
-  return interrupted ? 130 : 0;
+  return interrupted ? InterruptExitCode() : 0;
 }
 
 }  // namespace

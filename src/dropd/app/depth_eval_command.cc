@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "dropd/app/cli_checks.h"
 #include "dropd/app/commands.h"
 #include "dropd/core/errors.h"
 #include "dropd/core/statistics.h"
@@ -176,11 +177,17 @@ void AddDepthEvalCommand(CLI::App& app, CommandRunner* runner) {
                   "scale for --scaling global (default: calibrated on the sequence)");
   cmd->add_option("--d-min", args->d_min, "override depth.d_min (m)");
   cmd->add_option("--d-max", args->d_max, "override depth.d_max (m)");
-  cmd->add_option("--range-mode", args->range_mode, "reject | clamp")->capture_default_str();
-  cmd->add_option("--device", args->device, "cpu | cuda")->capture_default_str();
-  cmd->add_option("--max-frames", args->max_frames, "evaluate only the first N frames (0 = all)");
+  cmd->add_option("--range-mode", args->range_mode, "reject | clamp")
+      ->check(CLI::IsMember({"reject", "clamp"}))
+      ->capture_default_str();
+  cmd->add_option("--device", args->device, "cpu | cuda")
+      ->check(CLI::IsMember({"cpu", "cuda"}))
+      ->capture_default_str();
+  cmd->add_option("--max-frames", args->max_frames, "evaluate only the first N frames (0 = all)")
+      ->check(NonNegativeInteger());
   cmd->add_option("--max-reference-depth", args->max_reference_depth,
-                  "ignore sensor depth beyond this (m, 0 = no limit)");
+                  "ignore sensor depth beyond this (m, 0 = no limit)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", args->json, "print one JSON object instead of the table");
   cmd->callback([runner, args] { *runner = [args] { return RunDepthEval(*args); }; });
 }

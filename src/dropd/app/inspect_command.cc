@@ -18,9 +18,11 @@
 #include <optional>
 #include <string>
 
+#include "dropd/app/cli_checks.h"
 #include "dropd/app/commands.h"
 #include "dropd/core/camera_presets.h"
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 #include "dropd/core/statistics.h"
 #include "dropd/core/stopwatch.h"
 #include "dropd/frontend/feature_visualization.h"
@@ -263,14 +265,18 @@ void AddInspectCommand(CLI::App& app, CommandRunner* runner) {
   auto* dataset = cmd->add_option("--dataset", args->dataset,
                                   "A dataset folder (TUM layout, image folder, video)");
   image->excludes(dataset);
-  cmd->add_option("--frame", args->frame, "Frame index in the dataset")->needs(dataset);
+  // Validated as text: a std::size_t would take "-1" as 18446744073709551615.
+  cmd->add_option("--frame", args->frame, "Frame index in the dataset")
+      ->needs(dataset)
+      ->check(NonNegativeInteger());
   cmd->add_option("--out", args->out, "Output folder")->required();
   cmd->add_option("--depth", args->depth, "fastdepth | sensor | a depth model file");
   cmd->add_option("--masks", args->masks, "yolo | selfie | none");
   cmd->add_option("--camera", args->camera, "Camera preset (tum_fr1, ...) when the input has none");
-  cmd->add_option("--features", args->features, "Keypoint budget")->check(CLI::PositiveNumber);
+  cmd->add_option("--features", args->features, "Keypoint budget")
+      ->check(CLI::Range(1, kMaxFeatureBudget));
   cmd->add_option("--threads", args->threads, "Front-end threads (0 = sequential)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, kMaxThreads));
   cmd->callback([runner, args] { *runner = [args] { return RunInspect(*args); }; });
 }
 

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 
 namespace dropd::app {
 namespace {
@@ -96,7 +97,10 @@ void ReadSegmentation(const YamlReader& y, RunConfig* c) {
 
 void ReadFrontend(const YamlReader& y, RunConfig* c) {
   auto& f = c->frontend;
-  y.Read("frontend.num_threads", &f.num_threads);
+  // Checked here too: --sequential would otherwise hide a bad value until the file is reused.
+  if (y.Read("frontend.num_threads", &f.num_threads)) {
+    CheckThreadCount("frontend.num_threads", f.num_threads, 0);
+  }
   y.Read("frontend.keep_gray", &f.keep_gray);
   y.Read("frontend.keep_color", &f.keep_color);
   y.Read("frontend.keep_depth_map", &f.keep_depth_map);

@@ -69,6 +69,13 @@ Pipeline::Pipeline(const RunConfig& config) {
     throw ConfigError("depth.model", "'" + depth_name_ + "' needs a sequence with sensor depth, but '" +
                                          config.dataset + "' has none (depth.txt for TUM)");
   }
+  if (config.segmentation.model == "gt" && !reader_->HasInstanceMasks()) {
+    // Without this check every frame would warn and the run would silently go unmasked.
+    throw ConfigError("segmentation.model",
+                      "'gt' needs the rendered instance masks of a synthetic sequence (mask.txt "
+                      "from `dropd sim`), but '" +
+                          config.dataset + "' has none");
+  }
   auto segmenter = MakeMasks(config);
   segmenter_name_ = segmenter ? segmenter->Name() : "none";
   auto detector = perception::MakeKeypointDetector(config.keypoints);

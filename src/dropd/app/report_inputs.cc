@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/regular_file.h"
 #include "dropd/io/sequence_factory.h"
 #include "dropd/io/tum_trajectory_io.h"
 
@@ -14,11 +15,7 @@ namespace dropd::app {
 namespace {
 
 std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "cannot read the file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return ReadRegularFile(path, kMaxTextFileBytes);
 }
 
 std::vector<std::string> SplitCommas(const std::string& line) {
@@ -104,6 +101,15 @@ ReportInputs LoadReportInputs(const std::filesystem::path& run_dir,
     inputs.metrics = nlohmann::json::parse(ReadText(metrics_path));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(metrics_path.string(), std::string("not valid JSON: ") + e.what());
+  }
+  // Valid JSON is not enough: an empty or foreign object would give a report of blanks.
+  for (const char* key : {"frames", "tracked_frames"}) {
+    if (!inputs.metrics.is_object() || !inputs.metrics.contains(key) ||
+        !inputs.metrics[key].is_number()) {
+      throw InputError(metrics_path.string(), std::string("not the metrics.json of a dropd run (no "
+                                                          "number '") +
+                                                  key + "')");
+    }
   }
   const auto trajectory_path = run_dir / "CameraTrajectory.txt";
   if (std::filesystem::exists(trajectory_path))

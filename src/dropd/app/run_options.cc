@@ -4,6 +4,7 @@
 
 #include "dropd/core/camera_presets.h"
 #include "dropd/core/errors.h"
+#include "dropd/slam/depth_prior_preset.h"
 #include "dropd/slam/depth_scale_estimator.h"
 
 namespace dropd::app {
@@ -12,12 +13,14 @@ void AddRunFlags(CLI::App* cmd, RunFlags* f) {
   cmd->add_option("--dataset", f->dataset, "TUM RGB-D folder, image folder, video file or camera index");
   cmd->add_option("--config", f->config, "YAML config (docs/configuration.md)");
   cmd->add_option("--out", f->out, "Output folder")->capture_default_str();
+  cmd->add_flag("--overwrite", f->overwrite, "Replace an earlier run's results in --out");
   cmd->add_option("--depth", f->depth, "sensor | fastdepth | MODEL_PATH (.onnx/.pt) | simulated[:PRESET]");
   cmd->add_option("--keypoints", f->keypoints, "keynet | orb");
   cmd->add_option("--masks", f->masks, "yolo | selfie | none | gt (rendered masks of synthetic sequences) | a YOLO-seg .onnx/.pt");
   cmd->add_option("--features", f->features, "Feature budget per frame (e.g. 1000, 2000, 3000)");
   cmd->add_option("--camera", f->camera, "Camera preset (tum_fr1, tum_fr2, tum_fr3, tum_ros_default)");
   cmd->add_option("--depth-scale", f->depth_scale, "raw | global | map_consistent (back-end depth scale)");
+  cmd->add_option("--depth-prior", f->depth_prior, "doubt | fixed | orbslam3 (how the back end weighs depth)");
   cmd->add_option("--global-scale", f->global_scale, "Depth scale factor for --depth-scale global");
   cmd->add_option("--d-max", f->d_max, "Reject predicted depth beyond this many metres");
   cmd->add_option("--loop-closing", f->loop_closing, "on | off");
@@ -42,6 +45,9 @@ RunConfig ResolveRunConfig(const RunFlags& f) {
   }
   if (f.camera) c.camera = CameraPreset(*f.camera);
   if (f.depth_scale) c.slam.tracking.depth_scale.mode = slam::ParseDepthScaleMode(*f.depth_scale);
+  if (f.depth_prior) {
+    slam::ApplyDepthPriorPreset(*f.depth_prior, &c.slam.depth_noise, &c.slam.tracking.depth_reliability);
+  }
   if (f.global_scale) c.slam.tracking.depth_scale.global_factor = *f.global_scale;
   if (f.d_max) {
     perception::DepthRangeOptions range = c.depth.range.value_or(perception::DepthRangeOptions{});
@@ -80,6 +86,11 @@ std::string FormatRunSummary(const nlohmann::json& m, const std::filesystem::pat
   s << "  frames " << m["frames"] << ", tracked " << m["tracked_frames"] << ", lost "
     << m["lost_frames"] << ", keyframes " << m["keyframes"] << ", map points " << m["map_points"]
     << "\n";
+  if (m.value("unusable_frames", 0) > 0) {
+    s << "  skipped " << m["unusable_frames"]
+      << " unusable frame(s), the first: " << m.value("first_frame_error", std::string("?"))
+      << "\n";
+  }
   s << "  speed " << m.value("fps", 0.0) << " FPS";
   if (m.contains("timing") && m["timing"].contains("frontend_total") && !m["timing"]["frontend_total"].is_null()) {
     s << " (front end median " << m["timing"]["frontend_total"].value("median_ms", 0.0) << " ms";

@@ -24,6 +24,7 @@ struct RunFlags {
   std::optional<int> features;
   std::optional<std::string> camera;     // preset name
   std::optional<std::string> depth_scale;  // raw | global | map_consistent
+  std::optional<std::string> depth_prior;  // doubt | fixed | orbslam3 (slam.depth_prior)
   std::optional<double> global_scale;
   std::optional<double> d_max;
   std::optional<std::string> loop_closing;  // on | off
@@ -33,7 +34,8 @@ struct RunFlags {
   std::optional<int> max_frames;
   bool sequential = false;
   bool json = false;
-  bool report = false;  // also write report.html (report_writer.h)
+  bool report = false;     // also write report.html (report_writer.h)
+  bool overwrite = false;  // replace an earlier run's results in `out` (output_folder.h)
 };
 
 void AddRunFlags(CLI::App* cmd, RunFlags* flags);

@@ -30,7 +30,7 @@ std::string FramesCsv(const RunResult& run) {
     for (const auto& [k, v] : f.timings_ms) keys.insert(k);
   }
   std::ostringstream out;
-  out << "index,timestamp,state,method,keypoints,removed_dynamic,without_depth,matches,inliers,keyframe,depth_scale";
+  out << "index,timestamp,state,method,keypoints,removed_dynamic,without_depth,matches,inliers,keyframe,depth_scale,depth_sigma_factor";
   for (const auto& k : keys) out << "," << k << "_ms";
   out << "\n";
   for (const auto& f : run.frames) {
@@ -38,7 +38,7 @@ std::string FramesCsv(const RunResult& run) {
     out.precision(6);
     out << f.timestamp << "," << f.state << "," << f.method << "," << f.keypoints << ","
         << f.removed_dynamic << "," << f.without_depth << "," << f.matches << "," << f.inliers << ","
-        << (f.keyframe ? 1 : 0) << "," << f.depth_scale;
+        << (f.keyframe ? 1 : 0) << "," << f.depth_scale << "," << f.depth_sigma_factor;
     out.precision(3);
     for (const auto& k : keys) {
       const auto it = f.timings_ms.find(k);
@@ -75,25 +75,37 @@ TrajectoryEvaluation EvaluateTrajectory(const io::Trajectory& estimate, io::Sequ
   return evaluation;
 }
 
-nlohmann::json BuildMetrics(const RunResult& run, Pipeline& pipeline, const RunConfig& config,
-                            const TrajectoryEvaluation& evaluation) {
-  nlohmann::json m;
-  int tracked = 0, lost = 0, weak = 0, keyframes_inserted = 0;
-  std::map<std::string, std::vector<double>> timings;
+namespace {
+
+// Per-frame counts of a run; unusable frames could not be read or did not fit the camera.
+nlohmann::json FrameCounts(const RunResult& run) {
+  int tracked = 0, lost = 0, weak = 0, keyframes_inserted = 0, unusable = 0;
+  std::string first_error;
   for (const auto& f : run.frames) {
+    if (!f.error.empty() && unusable++ == 0) first_error = f.error;
     tracked += f.state == "ok" || f.state == "weak";
     weak += f.state == "weak";
     lost += f.state == "lost" || f.state == "not_initialized";
     keyframes_inserted += f.keyframe;
+  }
+  nlohmann::json m = {{"frames", run.frames.size()}, {"tracked_frames", tracked},
+                      {"weak_frames", weak},         {"lost_frames", lost},
+                      {"unusable_frames", unusable}, {"keyframes_inserted", keyframes_inserted}};
+  if (unusable > 0) m["first_frame_error"] = first_error;
+  return m;
+}
+
+}  // namespace
+
+nlohmann::json BuildMetrics(const RunResult& run, Pipeline& pipeline, const RunConfig& config,
+                            const TrajectoryEvaluation& evaluation) {
+  nlohmann::json m = FrameCounts(run);
+  std::map<std::string, std::vector<double>> timings;
+  for (const auto& f : run.frames) {
     for (const auto& [k, v] : f.timings_ms) timings[k].push_back(v);
   }
   m["sequence"] = pipeline.reader().Name();
-  m["frames"] = run.frames.size();
-  m["tracked_frames"] = tracked;
-  m["weak_frames"] = weak;
-  m["lost_frames"] = lost;
   m["keyframes"] = pipeline.slam().NumKeyFrames();
-  m["keyframes_inserted"] = keyframes_inserted;
   m["map_points"] = pipeline.slam().NumMapPoints();
   m["interrupted"] = run.interrupted;
   m["wall_seconds"] = run.wall_seconds;

@@ -35,6 +35,7 @@ FrameLog Track(Pipeline& pipeline, const Processed& item) {
   log.inliers = result.inliers;
   log.keyframe = result.new_keyframe != nullptr;
   log.depth_scale = result.depth_scale;
+  log.depth_sigma_factor = result.depth_sigma_factor;
   log.timings_ms["tracking"] = result.tracking_ms;
   return log;
 }

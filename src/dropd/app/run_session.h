@@ -28,6 +28,7 @@ struct FrameLog {
   int inliers = 0;
   bool keyframe = false;
   double depth_scale = 1.0;
+  double depth_sigma_factor = 1.0;
   std::map<std::string, double> timings_ms;  // front-end modules + "tracking"
   std::string error;
 };

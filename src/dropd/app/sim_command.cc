@@ -26,6 +26,7 @@ struct SimArgs {
   std::string blur = "default";
   std::string noise = "on";
   std::string groundtruth;
+  std::string photo_dir = sim::kDefaultPhotoDir;
   std::string dropout;  // START:COUNT
   std::string dropout_mode = "blank";
   bool overwrite = false;
@@ -51,6 +52,16 @@ void ParseDropout(const std::string& text, int* start, int* count) {
   *count = std::stoi(m[2]);
 }
 
+// A dropout past the last frame would silently render nothing degraded.
+void CheckDropoutFits(const std::string& text, int start, int count, int num_frames) {
+  if (count < 1 || static_cast<long long>(start) + count > num_frames) {
+    throw ConfigError("--dropout", "'" + text + "' does not fit the sequence's " +
+                                       std::to_string(num_frames) +
+                                       " frames (START:COUNT needs COUNT >= 1 and START + COUNT "
+                                       "<= the number of frames)");
+  }
+}
+
 int RunSim(const SimArgs& args) {
   sim::ScenarioOptions options;
   options.name = args.scenario;
@@ -60,17 +71,22 @@ int RunSim(const SimArgs& args) {
   if (args.blur != "default") options.motion_blur = args.blur == "on";
   options.image_noise = args.noise == "on";
   options.groundtruth = args.groundtruth;
+  options.photo_dir = args.photo_dir;
   if (!args.dropout.empty()) {
     ParseDropout(args.dropout, &options.dropout_start, &options.dropout_frames);
     options.dropout_mode = args.dropout_mode == "blur" ? sim::FrameDropout::kBlur : sim::FrameDropout::kBlank;
   }
-  if (!args.groundtruth.empty() && args.scenario != "tum_replay") {
-    throw ConfigError("--groundtruth", "only used by the tum_replay scenario");
+  if (!args.groundtruth.empty() && args.scenario != "tum_replay" && args.scenario != "photo_desk") {
+    throw ConfigError("--groundtruth", "only used by the tum_replay and photo_desk scenarios");
   }
   sim::SequenceWriter::CheckOutputFolder(args.out, args.overwrite);
   spdlog::info("sim: building scenario '{}' ({}x{}, seed {})", options.name, options.width,
                options.height, options.seed);
   sim::Scenario scenario = sim::MakeScenario(options);
+  if (!args.dropout.empty()) {
+    CheckDropoutFits(args.dropout, options.dropout_start, options.dropout_frames,
+                     static_cast<int>(scenario.num_frames));
+  }
   spdlog::info("sim: {} frames at {} Hz, motion '{}', {} people, blur {}", scenario.num_frames,
                scenario.fps, scenario.motion->Name(), scenario.scene.people().size(),
                scenario.render.blur_samples > 1 ? "on" : "off");
@@ -103,7 +119,9 @@ void AddSimCommand(CLI::App& app, CommandRunner* runner) {
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   cmd->add_option("--groundtruth", args->groundtruth,
-                  "TUM groundtruth file to replay (tum_replay only)");
+                  "TUM groundtruth file to replay (tum_replay; photo_desk: default fr1/xyz's)");
+  cmd->add_option("--photo-dir", args->photo_dir, "Photos of the photo_* scenarios (sim.photo_dir)")
+      ->capture_default_str();
   cmd->add_option("--dropout", args->dropout,
                   "Forced tracking loss: START:COUNT frames get a degraded colour image");
   cmd->add_option("--dropout-mode", args->dropout_mode, "How dropped-out frames look")

@@ -1,5 +1,7 @@
 #include "dropd/app/slam_config.h"
 
+#include "dropd/slam/depth_prior_preset.h"
+
 #include <string>
 
 namespace dropd::app {
@@ -89,12 +91,33 @@ void ReadMatcher(const YamlReader& y, slam::MatcherOptions* m) {
   y.Read(p + "epipolar_chi2", &m->epipolar_chi2);
 }
 
-void ReadDepthNoise(const YamlReader& y, slam::DepthNoiseOptions* n) {
+void ReadDepthNoise(const YamlReader& y, slam::DepthNoiseOptions* n,
+                    slam::DepthReliabilityOptions* r) {
+  std::string name;
+  if (y.Read("slam.depth_prior", &name)) slam::ApplyDepthPriorPreset(name, n, r);
   const std::string p = "slam.depth_noise.";
   y.Read(p + "sensor_quadratic", &n->sensor_quadratic);
   y.Read(p + "sensor_min_sigma", &n->sensor_min_sigma);
   y.Read(p + "predicted_relative", &n->predicted_relative);
   y.Read(p + "predicted_min_sigma", &n->predicted_min_sigma);
+  if (y.Read(p + "weighting", &name)) n->weighting = slam::ParseDepthWeighting(name);
+  y.Read(p + "orbslam_bf", &n->orbslam_bf);
+  y.Read(p + "orbslam_th_depth", &n->orbslam_th_depth);
+  if (y.Read(p + "loss", &name)) n->loss = slam::ParseDepthPriorLoss(name);
+  y.Read(p + "cauchy_scale", &n->cauchy_scale);
+  y.Read(p + "chi2_1d", &n->chi2_1d);
+  y.Read(p + "predicted_correlation", &n->predicted_correlation);
+  y.Read(p + "sensor_correlation", &n->sensor_correlation);
+  const std::string q = "slam.depth_reliability.";
+  y.Read(q + "enabled", &r->enabled);
+  y.Read(q + "grid_cols", &r->grid_cols);
+  y.Read(q + "grid_rows", &r->grid_rows);
+  y.Read(q + "min_point_observations", &r->min_point_observations);
+  y.Read(q + "min_samples", &r->min_samples);
+  y.Read(q + "region_prior_samples", &r->region_prior_samples);
+  y.Read(q + "temporal_smoothing", &r->temporal_smoothing);
+  y.Read(q + "min_factor", &r->min_factor);
+  y.Read(q + "max_factor", &r->max_factor);
 }
 
 void ReadPlaceRecognition(const YamlReader& y, slam::SystemOptions* s) {
@@ -148,7 +171,7 @@ void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options) {
   ReadTracking(yaml, &options->tracking);
   ReadMapping(yaml, &options->mapping);
   ReadMatcher(yaml, &options->matcher);
-  ReadDepthNoise(yaml, &options->depth_noise);
+  ReadDepthNoise(yaml, &options->depth_noise, &options->tracking.depth_reliability);
   ReadPlaceRecognition(yaml, options);
   yaml.Read("slam.tracking.new_map_after_lost_frames", &options->tracking.new_map_after_lost_frames);
   options->Check();

@@ -3,6 +3,7 @@ dropd_add_layer(core
     camera_presets.cc
     logging.cc
     pinhole_camera.cc
+    regular_file.cc
     resource_paths.cc
     rigid3d.cc
     sim3d.cc

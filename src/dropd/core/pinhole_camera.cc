@@ -11,6 +11,24 @@ namespace {
 // Gauss-Newton undistortion: iteration cap and convergence threshold in normalised coordinates.
 constexpr int kMaxUndistortIterations = 30;
 constexpr double kUndistortTolerance = 1e-15;
+
+std::string FormatValue(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+// The principal point of a real camera lies near the image centre; one far outside the image is a
+// typo or a unit mix-up (e.g. cx for another resolution). Off-centre crops stay within the margin.
+void CheckPrincipalPoint(const char* key, double c, int size) {
+  if (!std::isfinite(c)) throw ConfigError(key, "must be finite");
+  const double margin = PinholeCamera::kPrincipalPointMargin * size;
+  if (c < -margin || c > size + margin) {
+    throw ConfigError(key, FormatValue(c) + " is outside the image (size " + std::to_string(size) +
+                               " px, allowed " + FormatValue(-margin) + " to " +
+                               FormatValue(size + margin) + ")");
+  }
+}
 }  // namespace
 
 PinholeCamera::PinholeCamera(int width, int height, double fx, double fy, double cx, double cy,
@@ -22,13 +40,19 @@ void PinholeCamera::Check() const {
   if (height_ <= 0) throw ConfigError("camera.height", "must be positive");
   if (!(fx_ > 0.0) || !std::isfinite(fx_)) throw ConfigError("camera.fx", "must be positive");
   if (!(fy_ > 0.0) || !std::isfinite(fy_)) throw ConfigError("camera.fy", "must be positive");
-  if (!std::isfinite(cx_)) throw ConfigError("camera.cx", "must be finite");
-  if (!std::isfinite(cy_)) throw ConfigError("camera.cy", "must be finite");
+  CheckPrincipalPoint("camera.cx", cx_, width_);
+  CheckPrincipalPoint("camera.cy", cy_, height_);
   const double coeffs[] = {distortion_.k1, distortion_.k2, distortion_.p1, distortion_.p2,
                            distortion_.k3};
   const char* names[] = {"camera.k1", "camera.k2", "camera.p1", "camera.p2", "camera.k3"};
   for (int i = 0; i < 5; ++i) {
     if (!std::isfinite(coeffs[i])) throw ConfigError(names[i], "must be finite");
+    if (std::abs(coeffs[i]) > kMaxDistortionCoefficient) {
+      throw ConfigError(names[i], FormatValue(coeffs[i]) +
+                                      " is implausible for a lens (allowed: absolute value at "
+                                      "most " +
+                                      FormatValue(kMaxDistortionCoefficient) + ")");
+    }
   }
 }
 

@@ -29,7 +29,16 @@ class PinholeCamera {
   PinholeCamera(int width, int height, double fx, double fy, double cx, double cy,
                 const Distortion& distortion = {});
 
-  // Throws ConfigError (key "camera.<field>") if a value is not usable.
+  // Plausibility bounds of Check(). The five plumb-bob coefficients of real lenses, wide angle
+  // included, are of order 1 (TUM fr1: k2 = -0.95, k3 = 1.16); a value above this is a typo or
+  // another model's parameters, and makes undistortion diverge.
+  static constexpr double kMaxDistortionCoefficient = 10.0;
+  // How far outside the image the principal point may lie, as a fraction of width/height.
+  static constexpr double kPrincipalPointMargin = 0.25;
+
+  // Throws ConfigError (key "camera.<field>") if a value is not usable: size not positive, focal
+  // lengths not positive and finite, principal point outside the image by more than the margin,
+  // a distortion coefficient not finite or beyond kMaxDistortionCoefficient.
   void Check() const;
 
   int width() const { return width_; }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 #include "dropd/core/stopwatch.h"
 
 namespace dropd::frontend {
@@ -27,8 +28,8 @@ struct Frontend::ModuleOutputs {
 };
 
 void Frontend::Options::Check() const {
-  if (num_threads < 0) throw ConfigError("frontend.num_threads", "must be >= 0");
-  if (feature_budget < 1) throw ConfigError("keypoints.budget", "must be >= 1");
+  CheckThreadCount("frontend.num_threads", num_threads, 0);  // 0 = sequential
+  CheckIntRange("keypoints.budget", feature_budget, 1, kMaxFeatureBudget);
   depth_lookup.Check();
   descriptor.Check();
 }
@@ -147,11 +148,14 @@ FeatureFrame Frontend::Process(const io::InputFrame& frame) {
     spdlog::warn("frame {}: not processed: {}", frame.index, out.error);
     return out;
   }
+  // Same rule as an unreadable frame: skipped and counted, whichever frame it is; a run where
+  // no frame fits fails at the end (app/run_command.cc).
   if (frame.image.cols != camera_.width() || frame.image.rows != camera_.height()) {
-    throw InputError(frame.image_path, "image is " + std::to_string(frame.image.cols) + "x" +
-                                           std::to_string(frame.image.rows) +
-                                           " but the camera is " + std::to_string(camera_.width()) +
-                                           "x" + std::to_string(camera_.height()));
+    out.error = frame.image_path + ": image is " + std::to_string(frame.image.cols) + "x" +
+                std::to_string(frame.image.rows) + " but the camera is " +
+                std::to_string(camera_.width()) + "x" + std::to_string(camera_.height());
+    spdlog::warn("frame {}: not processed: {}", frame.index, out.error);
+    return out;
   }
   cv::Mat gray;
   if (frame.image.type() == CV_8UC3) {

@@ -9,9 +9,9 @@
 // Missing module outputs degrade gracefully instead of failing the frame: without a segmenter, or
 // when segmentation fails, all keypoints are kept (and that is logged); without valid depth the
 // keypoints are kept with depth 0 (monocular constraints only); a frame the reader could not
-// decode yields a FeatureFrame with `error` set. With num_threads == 0 every module runs on the
-// calling thread in a fixed order: the deterministic sequential mode tests use; the modules are
-// independent, so threaded runs give the same output.
+// decode, or whose size differs from the camera's, yields a FeatureFrame with `error` set. With
+// num_threads == 0 every module runs on the calling thread in a fixed order: the deterministic
+// sequential mode tests use; the modules are independent, so threaded runs give the same output.
 
 #include <memory>
 #include <string>
@@ -58,7 +58,7 @@ class Frontend {
   Frontend& operator=(const Frontend&) = delete;
 
   // Not reentrant: frames are processed one at a time (modules keep per-frame scratch state).
-  // Throws InputError when the image size differs from the camera's.
+  // Throws InputError for an image that is neither 8-bit BGR nor grayscale.
   FeatureFrame Process(const io::InputFrame& frame);
 
   const PinholeCamera& camera() const { return camera_; }

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <filesystem>
 
@@ -16,6 +17,33 @@ bool IsCameraIndex(const std::string& source) {
   return !source.empty() && source.size() <= 3 &&
          std::all_of(source.begin(), source.end(),
                      [](unsigned char c) { return std::isdigit(c) != 0; });
+}
+
+// Containers FFmpeg (OpenCV's video backend) reads. Checked before decoding because some backends
+// "open" any file, so a text file given by mistake would otherwise run as a black video.
+constexpr std::array<const char*, 14> kVideoExtensions = {".mp4",  ".m4v",  ".mov",  ".avi", ".mkv",
+                                                          ".webm", ".mpg",  ".mpeg", ".wmv", ".flv",
+                                                          ".ts",   ".m2ts", ".3gp",  ".ogv"};
+
+std::string LowerExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+void CheckVideoFile(const std::filesystem::path& path) {
+  const std::string ext = LowerExtension(path);
+  for (const char* known : kVideoExtensions) {
+    if (ext == known) return;
+  }
+  std::string list;
+  for (const char* known : kVideoExtensions) list.append(known).append(" ");
+  list.pop_back();
+  throw InputError(path.string(),
+                   "not a video file (extension '" + ext + "', expected one of: " + list +
+                       "); --dataset takes a TUM folder, an image folder, a video or a camera "
+                       "index");
 }
 
 bool HasImages(const std::filesystem::path& dir) {
@@ -46,6 +74,7 @@ std::unique_ptr<SequenceReader> OpenSequence(const std::string& source,
     throw InputError(source, "folder has no rgb.txt (TUM layout) and no images");
   }
   if (std::filesystem::is_regular_file(path, ec)) {
+    CheckVideoFile(path);
     return std::make_unique<VideoReader>(path, options.video);
   }
   if (IsCameraIndex(source)) return std::make_unique<VideoReader>(std::stoi(source), options.video);

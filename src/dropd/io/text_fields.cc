@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/regular_file.h"
 
 namespace dropd::io {
 namespace {
@@ -25,11 +26,7 @@ std::string_view WithoutPlus(const std::string& text) {
 }  // namespace
 
 std::ifstream OpenTextFile(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path.string(), "file not found");
-  if (std::filesystem::is_directory(path, ec)) {
-    throw InputError(path.string(), "is a folder, expected a file");
-  }
+  CheckRegularFile(path, kMaxTextFileBytes);
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), "cannot open file for reading");
   return in;

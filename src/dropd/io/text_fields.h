@@ -13,7 +13,8 @@
 
 namespace dropd::io {
 
-// Opens a text file for reading; InputError "file not found" / "is a directory" / "cannot read".
+// Opens a text file for reading; InputError "file not found" / "is a folder" / "is not a regular
+// file" (devices, pipes) / too large (core/regular_file.h) / "cannot open".
 std::ifstream OpenTextFile(const std::filesystem::path& path);
 
 // True for blank lines and lines whose first non-blank character is '#'.

@@ -44,14 +44,15 @@ cv::Mat ReadColorImage(const std::filesystem::path& path) {
   return image;
 }
 
-// Depth and masks are indexed with image pixels, so their grids must coincide.
-void CheckSameSize(const cv::Mat& image, const cv::Mat& other,
-                   const std::optional<std::filesystem::path>& path) {
+// Depth and masks are indexed with image pixels, so their grids must coincide. The message starts
+// with the RGB file, as for every other unusable frame, and names the other file too.
+void CheckSameSize(const cv::Mat& image, const std::filesystem::path& image_path,
+                   const cv::Mat& other, const std::optional<std::filesystem::path>& path) {
   if (other.empty() || other.size() == image.size()) return;
-  throw InputError(path->string(), "is " + std::to_string(other.cols) + "x" +
-                                       std::to_string(other.rows) + " but the RGB image is " +
-                                       std::to_string(image.cols) + "x" +
-                                       std::to_string(image.rows));
+  throw InputError(image_path.string(), "image is " + std::to_string(image.cols) + "x" +
+                                            std::to_string(image.rows) + " but " + path->string() +
+                                            " is " + std::to_string(other.cols) + "x" +
+                                            std::to_string(other.rows));
 }
 
 }  // namespace
@@ -191,8 +192,8 @@ std::optional<InputFrame> TumRgbdReader::Next() {
       frame.depth_timestamp = entry.depth_timestamp;
     }
     if (entry.mask) frame.instance_mask = ReadInstanceMaskPng(*entry.mask);
-    CheckSameSize(frame.image, frame.depth, entry.depth);
-    CheckSameSize(frame.image, frame.instance_mask, entry.mask);
+    CheckSameSize(frame.image, entry.image, frame.depth, entry.depth);
+    CheckSameSize(frame.image, entry.image, frame.instance_mask, entry.mask);
   } catch (const InputError& e) {
     frame.error = e.what();
     spdlog::warn("frame {} ({:.6f}): {}", frame.index, frame.timestamp, frame.error);

@@ -57,10 +57,21 @@ Trajectory ReadTumTrajectory(const std::filesystem::path& path) {
   std::string text;
   int line = 0;
   int previous_line = 0;
+  int duplicates = 0;
+  int first_duplicate_line = 0;
   while (std::getline(in, text)) {
     ++line;
     if (IsCommentOrBlank(text)) continue;
     StampedPose pose = ParsePoseLine(SplitFields(text, /*commas_are_separators=*/true), file, line);
+    // Real ground truth repeats stamps (TUM's own fr2/desk). TUM's evaluate_ate.py keeps the pose
+    // read last for a stamp (a dictionary overwrite), so we do too and results agree with it: a
+    // stamp equal to the previous one replaces that pose. Going back in time stays an error.
+    if (!trajectory.empty() && pose.timestamp == trajectory.back().timestamp) {
+      if (duplicates++ == 0) first_duplicate_line = line;
+      trajectory.back() = pose;
+      previous_line = line;
+      continue;
+    }
     if (!trajectory.empty()) {
       CheckIncreasingTimestamp(trajectory.back().timestamp, previous_line, pose.timestamp, file,
                                line);
@@ -70,6 +81,12 @@ Trajectory ReadTumTrajectory(const std::filesystem::path& path) {
   }
   if (in.bad()) throw InputError(file, "read error");
   if (trajectory.empty()) throw InputError(file, "no poses in file (only comments or blank lines)");
+  if (duplicates > 0) {
+    spdlog::warn(
+        "{}: {} duplicate timestamp(s), the first on line {}; kept the later pose of each "
+        "(as evaluate_ate.py does)",
+        file, duplicates, first_duplicate_line);
+  }
   spdlog::debug("read {} poses from {}", trajectory.size(), file);
   return trajectory;
 }

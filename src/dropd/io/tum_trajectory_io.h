@@ -4,8 +4,10 @@
 //   timestamp tx ty tz qx qy qz qw
 // with '#' comment lines and blank lines allowed. Fields may be separated by spaces, tabs or commas
 // (as TUM's evaluate_ate.py accepts). Reading is strict: a wrong field count, a non-number, NaN or
-// infinity, a zero quaternion, or a timestamp that is not strictly after the previous one throws
-// InputError naming file and line. Quaternions are normalised on read.
+// infinity, a zero quaternion, or a timestamp before the previous one throws InputError naming file
+// and line. Quaternions are normalised on read. A timestamp equal to the previous one is accepted
+// with a warning and its pose replaces the earlier one (the later pose wins, as in TUM's
+// evaluate_ate.py), so the result is strictly increasing.
 
 #include <filesystem>
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 #include "dropd/perception/inference_backend.h"
 
 namespace dropd::perception {
@@ -29,10 +30,8 @@ void BackendOptions::Check(const std::string& prefix) const {
   if (device != "cpu" && device != "cuda") {
     throw ConfigError(prefix + ".device", "must be 'cpu' or 'cuda', got '" + device + "'");
   }
-  if (num_threads < 0) {
-    throw ConfigError(prefix + ".num_threads",
-                      "must be >= 0 (0 = library default), got " + std::to_string(num_threads));
-  }
+  // 0 = the library's default.
+  CheckThreadCount(prefix + ".num_threads", num_threads, 0);
 }
 
 }  // namespace dropd::perception

@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 #include "dropd/perception/coco_classes.h"
 
 namespace dropd::perception {
@@ -15,7 +16,7 @@ void DynamicMaskFilterOptions::Check() const {
                                                        "'person', 'car', 'sports ball')");
     }
   }
-  if (dilation_radius_px < 0) throw ConfigError("masking.dilation_radius_px", "must be >= 0");
+  CheckIntRange("masking.dilation_radius_px", dilation_radius_px, 0, kMaxDilationRadiusPx);
   if (!(min_score >= 0.0f && min_score <= 1.0f)) {
     throw ConfigError("masking.min_score", "must be in [0, 1]");
   }

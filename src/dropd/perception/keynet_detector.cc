@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 #include "dropd/core/resource_paths.h"
 #include "dropd/perception/keypoint_pyramid.h"
 
@@ -42,7 +43,7 @@ std::filesystem::path ResolveModel(const std::filesystem::path& configured) {
 
 void KeyNetDetector::Options::Check() const {
   const std::string k = "keypoints.keynet.";
-  if (num_levels < 1) throw ConfigError(k + "num_levels", "must be >= 1");
+  CheckIntRange(k + "num_levels", num_levels, 1, kMaxPyramidLevels);
   if (!(scale_factor > 1.0)) throw ConfigError(k + "scale_factor", "must be > 1");
   if (nms_size < 1 || nms_size % 2 == 0) throw ConfigError(k + "nms_size", "must be odd and >= 1");
   if (border_px < 0) throw ConfigError(k + "border_px", "must be >= 0");
@@ -52,7 +53,7 @@ void KeyNetDetector::Options::Check() const {
   }
   if (!(level_budget_exponent >= 0.0))
     throw ConfigError(k + "level_budget_exponent", "must be >= 0");
-  if (num_threads < 1) throw ConfigError(k + "num_threads", "must be >= 1");
+  CheckThreadCount(k + "num_threads", num_threads, 1);
   if (!(base_scale >= 1.0)) throw ConfigError(k + "base_scale", "must be >= 1");
   selection.Check();
 }

@@ -1,6 +1,7 @@
 #include "dropd/perception/keypoint_factory.h"
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 
 namespace dropd::perception {
 
@@ -10,7 +11,7 @@ void KeypointOptions::Check() const {
   if (detector != "keynet" && detector != "orb") {
     throw ConfigError("keypoints.detector", "'" + detector + "' is not one of keynet, orb");
   }
-  if (budget < 1) throw ConfigError("keypoints.budget", "must be >= 1");
+  CheckIntRange("keypoints.budget", budget, 1, kMaxFeatureBudget);
   keynet.Check();
   orb.Check();
   descriptor.Check();

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 
 namespace dropd::perception {
 namespace {
@@ -33,7 +34,9 @@ void NetworkDepthEstimator::Options::Check() const {
     throw ConfigError("depth.resize_mode",
                       "must be 'fixed' or 'keep_aspect', got '" + resize_mode + "'");
   }
-  if (size_multiple < 1) throw ConfigError("depth.size_multiple", "must be >= 1");
+  CheckIntRange("depth.size_multiple", size_multiple, 1, kMaxNetworkInputSide);
+  CheckIntRange("depth.input_width", input_width, 0, kMaxNetworkInputSide);
+  CheckIntRange("depth.input_height", input_height, 0, kMaxNetworkInputSide);
   if (resize_mode == "fixed") {
     if (input_width < 0 || input_height < 0 || (input_width == 0) != (input_height == 0)) {
       throw ConfigError("depth.input_width",
@@ -46,8 +49,8 @@ void NetworkDepthEstimator::Options::Check() const {
                                                  " is not a multiple of depth.size_multiple (" +
                                                  std::to_string(size_multiple) + ")");
     }
-  } else if (short_side < size_multiple) {
-    throw ConfigError("depth.short_side", "must be >= depth.size_multiple");
+  } else {
+    CheckIntRange("depth.short_side", short_side, size_multiple, kMaxNetworkInputSide);
   }
   normalization.Check("depth.normalization");
   ParseTensorLayout(layout, "depth.layout");

@@ -6,13 +6,14 @@
 #include <cmath>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 #include "dropd/perception/keypoint_pyramid.h"
 
 namespace dropd::perception {
 
 void OrbDetector::Options::Check() const {
   const std::string k = "keypoints.orb.";
-  if (num_levels < 1) throw ConfigError(k + "num_levels", "must be >= 1");
+  CheckIntRange(k + "num_levels", num_levels, 1, kMaxPyramidLevels);
   if (!(scale_factor > 1.0)) throw ConfigError(k + "scale_factor", "must be > 1");
   if (fast_threshold < 1) throw ConfigError(k + "fast_threshold", "must be >= 1");
   if (min_fast_threshold < 1 || min_fast_threshold > fast_threshold) {

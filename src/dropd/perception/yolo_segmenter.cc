@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 #include "dropd/perception/coco_classes.h"
 #include "dropd/perception/letterbox.h"
 #include "dropd/perception/tensor_utils.h"
@@ -22,6 +23,8 @@ void YoloSegmenterOptions::Check() const {
                       "input_width/input_height must both be > 0, or "
                       "both 0 to take them from the model");
   }
+  CheckIntRange("segmentation.input_width", input_width, 0, kMaxNetworkInputSide);
+  CheckIntRange("segmentation.input_height", input_height, 0, kMaxNetworkInputSide);
   if (num_classes < 1) throw ConfigError("segmentation.num_classes", "must be >= 1");
   if (box_units != "auto" && box_units != "normalized" && box_units != "pixels") {
     throw ConfigError("segmentation.box_units", "must be 'auto', 'normalized' or 'pixels'");

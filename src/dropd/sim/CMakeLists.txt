@@ -14,6 +14,9 @@ dropd_add_layer(sim
     lighting_baker.cc
     loop_motion.cc
     people_builder.cc
+    photo_decor.cc
+    photo_library.cc
+    photo_scenarios.cc
     polygon_projector.cc
     polygon_rasterizer.cc
     quad_face.cc
@@ -27,11 +30,13 @@ dropd_add_layer(sim
     sequence_generator.cc
     sequence_writer.cc
     simulated_depth_estimator.cc
+    structured_depth_error.cc
     sine_mix.cc
     surface_style.cc
     texture.cc
     texture_painter.cc
     trajectory_motion.cc
+    walk_motion.cc
     walk_path.cc
     walking_person.cc
   DEPS

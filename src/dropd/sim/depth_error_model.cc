@@ -9,6 +9,7 @@
 #include "dropd/core/assert.h"
 #include "dropd/core/errors.h"
 #include "dropd/sim/seeding.h"
+#include "dropd/sim/structured_depth_error.h"
 
 namespace dropd::sim {
 namespace {
@@ -43,6 +44,15 @@ void DepthErrorModel::Options::Check() const {
   }
   CheckRange(coarse_factor, 1.0, 64.0, "coarse_factor", "must be in [1, 64]");
   CheckRange(blur_sigma, 0.0, 100.0, "blur_sigma", "must be in [0, 100]");
+  CheckRange(texture_depth_gain, -10.0, 10.0, "texture_depth_gain", "must be in [-10, 10]");
+  CheckRange(texture_depth_sigma, 1e-4, 1.0, "texture_depth_sigma", "must be in (0, 1]");
+  CheckRange(bend_amplitude, 0.0, 2.0, "bend_amplitude", "must be in [0, 2]");
+  CheckRange(far_compression_range, 0.0, 1e3, "far_compression_range",
+             "must be >= 0 metres (0 = off)");
+  CheckRange(far_compression_reference, 1e-3, 1e3, "far_compression_reference",
+             "must be positive metres");
+  CheckRange(edge_bleed, 0.0, 0.5, "edge_bleed", "must be in [0, 0.5] (fraction of the width)");
+  CheckRange(edge_jump, 1e-3, 10.0, "edge_jump", "must be in (0, 10]");
 }
 
 DepthErrorModel::Options DepthErrorModel::FromYaml(const YamlReader& yaml,
@@ -64,6 +74,13 @@ DepthErrorModel::Options DepthErrorModel::FromYaml(const YamlReader& yaml,
   yaml.Read(prefix + "coarse_factor", &o.coarse_factor);
   yaml.Read(prefix + "blur_sigma", &o.blur_sigma);
   yaml.Read(prefix + "sensor", &o.sensor);
+  yaml.Read(prefix + "texture_depth_gain", &o.texture_depth_gain);
+  yaml.Read(prefix + "texture_depth_sigma", &o.texture_depth_sigma);
+  yaml.Read(prefix + "bend_amplitude", &o.bend_amplitude);
+  yaml.Read(prefix + "far_compression_range", &o.far_compression_range);
+  yaml.Read(prefix + "far_compression_reference", &o.far_compression_reference);
+  yaml.Read(prefix + "edge_bleed", &o.edge_bleed);
+  yaml.Read(prefix + "edge_jump", &o.edge_jump);
   o.Check();
   return o;
 }
@@ -136,8 +153,15 @@ cv::Mat DepthErrorModel::Coarsen(const cv::Mat& depth, const cv::Mat& valid) con
 
 cv::Mat DepthErrorModel::BiasField(cv::Size size, const cv::Mat& valid,
                                    std::size_t frame_index) const {
+  if (options_.bias_amplitude <= 0.0 && options_.bend_amplitude <= 0.0) {
+    return cv::Mat(size, CV_32FC1, cv::Scalar(1.0));
+  }
   cv::Mat log_field = cv::Mat::zeros(size, CV_32FC1);
-  if (options_.bias_amplitude <= 0.0) return cv::Mat(size, CV_32FC1, cv::Scalar(1.0));
+  if (options_.bend_amplitude > 0.0) {
+    // Fixed per seed: a network bends the same wall the same way from frame to frame.
+    std::mt19937 rng = MakeRng(seed_, Stream::kDepthBend);
+    log_field += BendLogField(size, options_.bend_amplitude, &rng);
+  }
   const double t = static_cast<double>(frame_index);
   const double to_radians = 2.0 * std::numbers::pi / size.width;
   std::vector<float> ca(size.width), sa(size.width), cb(size.height), sb(size.height);
@@ -195,7 +219,35 @@ void DepthErrorModel::PunchHoles(cv::Mat* depth, std::size_t frame_index) const 
   }
 }
 
-cv::Mat DepthErrorModel::Apply(const cv::Mat& true_depth, std::size_t frame_index) const {
+void DepthErrorModel::DistortShape(cv::Mat* depth) const {
+  if (options_.far_compression_range > 0.0) {
+    CompressFarRange(options_.far_compression_range, options_.far_compression_reference, depth);
+  }
+  if (options_.edge_bleed > 0.0) {
+    *depth = BleedEdges(*depth, options_.edge_bleed * depth->cols, options_.edge_jump);
+  }
+}
+
+cv::Mat DepthErrorModel::TextureGain(const cv::Mat& depth, const cv::Mat& image,
+                                     const cv::Mat& photo_mask) const {
+  if (options_.texture_depth_gain == 0.0) return {};
+  if (image.empty() || image.type() != CV_8UC3 || image.size() != depth.size()) {
+    throw InputError("",
+                     "the texture-depth error (depth_error.texture_depth_gain) needs the "
+                     "frame's CV_8UC3 colour image of the depth map's size");
+  }
+  if (!photo_mask.empty() && (photo_mask.type() != CV_8UC1 || photo_mask.size() != depth.size())) {
+    throw InputError("", "the photo mask must be CV_8UC1 of the depth map's size");
+  }
+  cv::Mat gain;
+  cv::exp(TextureLogOffset(image, photo_mask, options_.texture_depth_gain,
+                           options_.texture_depth_sigma * depth.cols),
+          gain);
+  return gain;
+}
+
+cv::Mat DepthErrorModel::Apply(const cv::Mat& true_depth, std::size_t frame_index,
+                               const cv::Mat& image, const cv::Mat& photo_mask) const {
   if (true_depth.empty() || true_depth.type() != CV_32FC1) {
     throw InputError("", "the depth error model needs CV_32FC1 ground-truth depth in metres");
   }
@@ -211,8 +263,11 @@ cv::Mat DepthErrorModel::Apply(const cv::Mat& true_depth, std::size_t frame_inde
       c[x] = ok ? z[x] : 0.0f;
     }
   }
+  DistortShape(&clean);
   const cv::Mat smooth = Coarsen(clean, valid);
-  const cv::Mat field = BiasField(true_depth.size(), valid, frame_index);
+  cv::Mat field = BiasField(true_depth.size(), valid, frame_index);
+  const cv::Mat texture = TextureGain(true_depth, image, photo_mask);
+  if (!texture.empty()) field = field.mul(texture);
   const float scale = static_cast<float>(FrameScale(frame_index));
   std::mt19937 rng = MakeRng(MixSeed(seed_, frame_index), Stream::kDepthFrame);
   const bool noisy = !noise_table_.empty();

@@ -15,6 +15,13 @@
 //   C[z]    the network's coarseness: z averaged down by coarse_factor, upsampled bilinearly and
 //           blurred by blur_sigma pixels (normalised over valid pixels)
 //
+// The structured terms (all off by default; the `structured` preset turns them on) model shape
+// errors (structured_depth_error.h): before the above, z is compressed at far range,
+// z <- z (1 + z_ref / R) / (1 + z / R) (exact at z_ref), and blurred across discontinuities
+// (edge_bleed); B_t gains a quadratic bending field of log-RMS bend_amplitude; and the prediction
+// is multiplied by exp(texture_depth_gain (L - G[L])), L the image luminance in [0, 1] and G a
+// blur, on photo pixels (or everywhere when no photo mask is given).
+//
 // then holes (random discs, expected area fraction hole_fraction) become 0, predictions beyond
 // d_max saturate to d_max (networks) or become 0 (sensors), and predictions below d_min_valid
 // become 0. Deterministic per (seed, frame index): frames can be requested in any order.
@@ -51,12 +58,20 @@ class DepthErrorModel {
     double coarse_factor = 1.0;    // >= 1: the network's internal resolution divisor
     double blur_sigma = 0.0;       // pixels, Gaussian blur of the upsampled prediction
     bool sensor = false;           // behaves like a depth sensor (DepthEstimator::IsSensor)
+    // Structured (shape) errors, 0 = off.
+    double texture_depth_gain = 0.0;         // log depth per unit of luminance above its blur
+    double texture_depth_sigma = 0.02;       // that blur's sigma, fraction of the image width
+    double bend_amplitude = 0.0;             // log-RMS of the quadratic plane-bending field
+    double far_compression_range = 0.0;      // metres R of the far-range compression
+    double far_compression_reference = 1.5;  // metres where the compressed depth is exact
+    double edge_bleed = 0.0;                 // bleeding radius at discontinuities, width fraction
+    double edge_jump = 0.1;                  // relative depth step that is a discontinuity
 
     // ConfigError naming "depth_error.<key>".
     void Check() const;
   };
 
-  // Named profiles: sensor, fastdepth, dav2, metric3d, unidepth (docs/simulator.md).
+  // Named profiles: sensor, fastdepth, dav2, metric3d, unidepth, structured (docs/simulator.md).
   static Options Preset(const std::string& name);
   static std::vector<std::string> PresetNames();
   // Overrides `defaults` with the keys present under `prefix` (e.g. "depth_error."), then Check().
@@ -65,8 +80,11 @@ class DepthErrorModel {
   DepthErrorModel(const Options& options, std::uint64_t seed);
 
   // `true_depth` CV_32FC1 metres (0 = invalid); returns CV_32FC1 metres (0 = invalid).
+  // `image` (CV_8UC3, the frame's colour) is needed when texture_depth_gain != 0 (InputError
+  // otherwise); `photo_mask` (CV_8UC1, RenderedFrame::photo) limits the texture term to photos.
   // Thread-safe.
-  cv::Mat Apply(const cv::Mat& true_depth, std::size_t frame_index) const;
+  cv::Mat Apply(const cv::Mat& true_depth, std::size_t frame_index, const cv::Mat& image = {},
+                const cv::Mat& photo_mask = {}) const;
   // The per-frame scale s_t.
   double FrameScale(std::size_t frame_index) const;
   // Standard deviation of the per-pixel noise at true depth z.
@@ -82,6 +100,10 @@ class DepthErrorModel {
   };
 
   cv::Mat Coarsen(const cv::Mat& depth, const cv::Mat& valid) const;
+  // Far compression and edge bleeding of the clean depth, before the network's coarseness.
+  void DistortShape(cv::Mat* depth) const;
+  // exp of the texture term, or an empty Mat when it is off.
+  cv::Mat TextureGain(const cv::Mat& depth, const cv::Mat& image, const cv::Mat& photo_mask) const;
   cv::Mat BiasField(cv::Size size, const cv::Mat& valid, std::size_t frame_index) const;
   void PunchHoles(cv::Mat* depth, std::size_t frame_index) const;
 

@@ -43,6 +43,33 @@ DepthErrorModel::Options FastDepth() {
   return o;
 }
 
+// What the real FastDepth network does on rendered photo_room frames (320x240, 120 frames; measured
+// with bench/sim_depth_error_bench.cc --scenario photo_room --fastdepth, docs/simulator.md): almost
+// metric and stable in scale on renders (median 0.97, CV 0.04, lag-1 0.92) but wrong in shape
+// (AbsRel after scaling 0.17, 0.30 on photos, far/near ratio 0.92, 0.31 at discontinuities). The
+// scale process, coarseness and noise follow those numbers; the shape terms were tuned until the
+// bench's shape columns came close (the texture term is a stress term: the real network's error
+// on photos is not locally luminance-driven, see the docs).
+DepthErrorModel::Options Structured() {
+  DepthErrorModel::Options o;
+  o.global_scale = 0.97;
+  o.scale_cv = 0.04;
+  o.scale_phi = 0.9;
+  o.bias_amplitude = 0.1;
+  o.noise_a = 0.01;
+  o.noise_b = 0.01;
+  o.d_max = 10.0;  // NYU-v2 training range, as FastDepth
+  o.coarse_factor = kFastDepthCoarse;
+  o.blur_sigma = 2.0;
+  o.bend_amplitude = 0.12;
+  o.far_compression_range = 12.0;
+  o.far_compression_reference = 3.0;  // about the scenes' median depth: keeps the frame scale
+  o.edge_bleed = 0.04;
+  o.texture_depth_gain = -1.3;  // brighter than its surroundings reads nearer
+  o.texture_depth_sigma = 0.05;
+  return o;
+}
+
 DepthErrorModel::Options Vit(double scale_cv, double phi, double bias, double noise_a,
                              double noise_b) {
   DepthErrorModel::Options o;
@@ -60,12 +87,13 @@ DepthErrorModel::Options Vit(double scale_cv, double phi, double bias, double no
 }  // namespace
 
 std::vector<std::string> DepthErrorModel::PresetNames() {
-  return {"sensor", "fastdepth", "dav2", "metric3d", "unidepth"};
+  return {"sensor", "fastdepth", "dav2", "metric3d", "unidepth", "structured"};
 }
 
 DepthErrorModel::Options DepthErrorModel::Preset(const std::string& name) {
   if (name == "sensor") return Sensor();
   if (name == "fastdepth") return FastDepth();
+  if (name == "structured") return Structured();
   // Stable scale but a larger structured error (DAV2), lower per-frame error with a less stable
   // scale (Metric3DV2), and in between for scale with the largest per-frame error (UniDepthV2).
   if (name == "dav2") return Vit(0.049, 0.9, 0.10, 0.01, 0.012);

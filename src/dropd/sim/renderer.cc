@@ -209,20 +209,24 @@ void Renderer::ExtractGeometry(RenderedFrame* frame) const {
   const int width = camera_.width();
   frame->depth = cv::Mat(camera_.height(), width, CV_32FC1);
   frame->instance = cv::Mat(camera_.height(), width, CV_16UC1);
+  frame->photo = cv::Mat(camera_.height(), width, CV_8UC1);
   const std::vector<int>& ids = centre_raster_.ids();
   for (int y = 0; y < camera_.height(); ++y) {
     float* depth = frame->depth.ptr<float>(y);
     std::uint16_t* instance = frame->instance.ptr<std::uint16_t>(y);
+    std::uint8_t* photo = frame->photo.ptr<std::uint8_t>(y);
     for (int x = 0; x < width; ++x) {
       const int id = ids[static_cast<std::size_t>(y) * width + x];
       if (id < 0) {
         depth[x] = 0.0f;
         instance[x] = 0;
+        photo[x] = 0;
         continue;
       }
       const ProjectedPolygon& p = projected_[id];
       depth[x] = static_cast<float>(1.0 / p.inv_depth.At(x, y));
       instance[x] = p.instance_id;
+      photo[x] = scene_->photo(p.material) ? 255 : 0;
     }
   }
 }

@@ -8,6 +8,8 @@
 #include "dropd/sim/handheld_motion.h"
 #include "dropd/sim/loop_motion.h"
 #include "dropd/sim/people_builder.h"
+#include "dropd/sim/photo_decor.h"
+#include "dropd/sim/photo_scenarios.h"
 #include "dropd/sim/room_builder.h"
 #include "dropd/sim/rotation_motion.h"
 #include "dropd/sim/seeding.h"
@@ -42,6 +44,7 @@ std::vector<PersonSpec> WalkingPeople() {
 }
 
 std::unique_ptr<CameraMotion> MakeMotion(const std::string& name, const ScenarioOptions& o) {
+  if (IsPhotoScenario(name)) return MakePhotoMotion(o);
   if (name == "loop_room") return std::make_unique<LoopMotion>(LoopMotion::Options{}, o.seed);
   if (name == "pure_rotation") {
     return std::make_unique<RotationMotion>(RotationMotion::Options{}, o.seed);
@@ -72,6 +75,7 @@ std::unique_ptr<CameraMotion> MakeMotion(const std::string& name, const Scenario
 
 int DefaultFrames(const std::string& name, const CameraMotion& motion, double fps) {
   if (name == "walking_people") return kWalkingFrames;
+  if (IsPhotoScenario(name)) return PhotoScenarioFrames(name);
   if (name == "loop_room") {
     const auto& loop = static_cast<const LoopMotion&>(motion);
     return static_cast<int>(std::ceil(kLoopRevisitFraction * loop.period() * fps));
@@ -94,6 +98,9 @@ void ScenarioOptions::Check() const {
     throw ConfigError("sim.size", "width and height must be in [16, 8192]");
   }
   if (!(fps > 0.0)) throw ConfigError("sim.fps", "must be positive");
+  if (IsPhotoScenario(name) && photo_dir.empty()) {
+    throw ConfigError("sim.photo_dir", "photo scenarios need a folder of photos");
+  }
   if (dropout_start < 0 || dropout_frames < 0) {
     throw ConfigError("sim.dropout", "start and frame count must be >= 0");
   }
@@ -103,8 +110,10 @@ void ScenarioOptions::Check() const {
 }
 
 std::vector<std::string> ScenarioNames() {
-  return {"static_room", "walking_people", "loop_room", "low_texture",
-          "fast_motion", "pure_rotation",  "tum_replay"};
+  std::vector<std::string> names = {"static_room", "walking_people", "loop_room", "low_texture",
+                                    "fast_motion", "pure_rotation",  "tum_replay"};
+  for (const std::string& name : PhotoScenarioNames()) names.push_back(name);
+  return names;
 }
 
 double Scenario::TimestampOf(int index) const {
@@ -137,7 +146,11 @@ Scenario MakeScenario(const ScenarioOptions& options) {
   room.wall_texel *= texel_scale;
   room.furniture_texel *= texel_scale;
   s.scene = BuildRoom(room, options.seed);
-  if (options.name == "walking_people") {
+  if (IsPhotoScenario(options.name)) {
+    PhotoLibrary library({options.photo_dir});
+    AddPhotos(&s.scene, &library, PhotoDecor(room.layout));
+  }
+  if (options.name == "walking_people" || PhotoScenarioPeople(options.name)) {
     std::mt19937 rng = MakeRng(options.seed, Stream::kPeople);
     std::uint16_t id = 1;
     for (const PersonSpec& spec : WalkingPeople()) {
@@ -150,13 +163,14 @@ Scenario MakeScenario(const ScenarioOptions& options) {
   }
   s.scene.Finalize();
 
-  const bool blur = options.motion_blur.value_or(options.name == "fast_motion");
+  const bool blur = options.motion_blur.value_or(options.name == "fast_motion" ||
+                                                 PhotoScenarioBlur(options.name));
   s.render.blur_samples = blur ? kBlurSamples : 1;
   s.render.noise.enabled = options.image_noise;
   s.num_frames =
       options.frames > 0 ? options.frames : DefaultFrames(options.name, *s.motion, options.fps);
-  if (options.name == "tum_replay") {
-    const int available = DefaultFrames(options.name, *s.motion, options.fps);
+  if (std::isfinite(s.motion->Duration())) {  // a replayed recording ends
+    const int available = static_cast<int>(std::floor(s.motion->Duration() * options.fps)) + 1;
     s.num_frames = std::min(s.num_frames, available);
   }
   return s;

@@ -10,6 +10,7 @@
 //   fast_motion     fast hand-held motion with motion blur
 //   pure_rotation   rotation about a fixed centre, no parallax
 //   tum_replay      a recorded TUM groundtruth trajectory replayed in the room
+//   photo_*         the room with real photographs as textures (photo_scenarios.h)
 
 #include <cstdint>
 #include <filesystem>
@@ -20,6 +21,7 @@
 
 #include "dropd/core/pinhole_camera.h"
 #include "dropd/sim/camera_motion.h"
+#include "dropd/sim/photo_library.h"
 #include "dropd/sim/renderer.h"
 #include "dropd/sim/scene.h"
 
@@ -36,7 +38,8 @@ struct ScenarioOptions {
   int height = 480;
   std::optional<bool> motion_blur;  // unset: the scenario's default (on for fast_motion only)
   bool image_noise = true;
-  std::filesystem::path groundtruth;  // tum_replay: TUM trajectory file to replay
+  std::filesystem::path groundtruth;  // tum_replay (required), photo_desk (default: fr1/xyz's)
+  std::filesystem::path photo_dir = kDefaultPhotoDir;  // sim.photo_dir: photos of photo_* scenes
   double fps = 30.0;
   double start_timestamp = 1.0e9;  // seconds, timestamp of frame 0
   // Forced tracking loss: frames [dropout_start, dropout_start + dropout_frames) get a degraded

@@ -8,10 +8,11 @@
 
 namespace dropd::sim {
 
-int Scene::AddTexture(const cv::Mat& bgr) {
+int Scene::AddTexture(const cv::Mat& bgr, bool photo) {
   DROPD_ASSERT(!finalized_, "scene is finalised");
   DROPD_ASSERT(!bgr.empty() && bgr.type() == CV_8UC3, "textures are CV_8UC3");
   images_.push_back(bgr);
+  photo_.push_back(photo);
   return static_cast<int>(images_.size()) - 1;
 }
 

@@ -35,8 +35,9 @@ class Scene {
     double radius = 0.0;
   };
 
-  // Registers an albedo image (CV_8UC3) and returns its material index.
-  int AddTexture(const cv::Mat& bgr);
+  // Registers an albedo image (CV_8UC3) and returns its material index. `photo` marks a real
+  // photograph, whose pixels the renderer reports in RenderedFrame::photo.
+  int AddTexture(const cv::Mat& bgr, bool photo = false);
   // One culling unit; its bounding sphere is computed from the polygons.
   void AddObject(const std::vector<SurfacePolygon>& polygons);
   void AddPerson(WalkingPerson person);
@@ -50,6 +51,7 @@ class Scene {
   const std::vector<Texture>& textures() const { return textures_; }
   // True if the material's texture already contains the lighting (static, used once).
   bool prelit(int material) const { return prelit_[static_cast<std::size_t>(material)]; }
+  bool photo(int material) const { return photo_[static_cast<std::size_t>(material)]; }
   const std::vector<SurfacePolygon>& static_polygons() const { return static_polygons_; }
   const std::vector<StaticObject>& objects() const { return objects_; }
   const std::vector<WalkingPerson>& people() const { return people_; }
@@ -63,6 +65,7 @@ class Scene {
   std::vector<cv::Mat> images_;
   std::vector<Texture> textures_;
   std::vector<bool> prelit_;
+  std::vector<bool> photo_;
   std::vector<SurfacePolygon> static_polygons_;
   std::vector<StaticObject> objects_;
   std::vector<WalkingPerson> people_;

@@ -28,6 +28,7 @@ enum class Stream : std::uint64_t {
   kDepthField = 8,
   kDepthHoles = 9,
   kDepthNoiseTable = 10,
+  kDepthBend = 11,
 };
 
 inline std::mt19937 MakeRng(std::uint64_t seed, Stream stream) {

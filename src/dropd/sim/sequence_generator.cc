@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "dropd/core/stopwatch.h"
+#include "dropd/sim/photo_scenarios.h"
 #include "dropd/sim/seeding.h"
 #include "dropd/sim/sequence_writer.h"
 
@@ -28,6 +29,7 @@ GenerationStats GenerateSequence(Scenario* scenario, const std::filesystem::path
                                  bool overwrite) {
   SequenceWriter::Options writer_options;
   writer_options.overwrite = overwrite;
+  writer_options.photo_masks = IsPhotoScenario(scenario->name);
   SequenceWriter writer(out_dir, writer_options);
   Renderer renderer(scenario->camera, scenario->render);
   GenerationStats stats;

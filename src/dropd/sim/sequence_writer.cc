@@ -16,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Everything a sequence consists of; only these are removed by `overwrite`.
-const char* const kSubfolders[] = {"rgb", "depth", "mask"};
+const char* const kSubfolders[] = {"rgb", "depth", "mask", "photo"};
 const char* const kFiles[] = {"rgb.txt",         "depth.txt",        "mask.txt",
                               "groundtruth.txt", "calibration.yaml", "instances.txt"};
 
@@ -58,6 +58,7 @@ void SequenceWriter::PrepareFolder() {
     for (const char* file : kFiles) fs::remove(dir_ / file, ec);
   }
   for (const char* sub : kSubfolders) {
+    if (std::string(sub) == "photo" && !options_.photo_masks) continue;
     fs::create_directories(dir_ / sub, ec);
     if (ec) throw InputError((dir_ / sub).string(), "cannot create folder: " + ec.message());
   }
@@ -69,6 +70,7 @@ void SequenceWriter::WriteFrame(Timestamp timestamp, const RenderedFrame& frame,
   io::WritePngAtomically(dir_ / "rgb" / name, frame.image);
   io::WriteDepthPng(dir_ / "depth" / name, frame.depth, options_.depth_factor);
   io::WriteInstanceMaskPng(dir_ / "mask" / name, frame.instance);
+  if (options_.photo_masks) io::WritePngAtomically(dir_ / "photo" / name, frame.photo);
   rgb_.push_back({timestamp, "rgb/" + name, {}, 0});
   depth_.push_back({timestamp, "depth/" + name, {}, 0});
   mask_.push_back({timestamp, "mask/" + name, {}, 0});

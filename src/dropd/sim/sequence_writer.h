@@ -5,6 +5,8 @@
 //   mask/<t>.png (16-bit instance ids, 0 = background), rgb.txt, depth.txt, mask.txt,
 //   groundtruth.txt (TUM format, T_world_cam per frame), calibration.yaml, instances.txt.
 // RGB, depth and mask of a frame share one timestamp. Files are written atomically (io layer).
+// With photo_masks, photo/<t>.png (8-bit, 255 where the pixel sees a photograph) is written too:
+// the simulated depth networks read it (SimulatedDepthEstimator), TUM readers ignore it.
 
 #include <filesystem>
 #include <vector>
@@ -23,6 +25,7 @@ class SequenceWriter {
   struct Options {
     double depth_factor = 5000.0;  // raw depth units per metre (TUM)
     bool overwrite = false;        // replace an earlier sequence in the folder
+    bool photo_masks = false;      // also write photo/<t>.png (RenderedFrame::photo)
     void Check() const;
   };
 

@@ -2,7 +2,9 @@
 
 // A DepthEstimator that emulates a depth network (or sensor) from the exact depth of a synthetic
 // sequence: it applies a DepthErrorModel to InputFrame::depth. The error of frame i depends only on
-// (seed, i), so runs are reproducible and frames may be estimated in any order.
+// (seed, i), so runs are reproducible and frames may be estimated in any order. The colour image goes
+// to the model too (its texture-depth term); for a synthetic sequence with photo masks
+// (<seq>/photo/<t>.png next to <seq>/rgb/<t>.png, SequenceWriter) that term is limited to photos.
 
 #include <cstdint>
 #include <memory>
@@ -20,7 +22,8 @@ class SimulatedDepthEstimator : public perception::DepthEstimator {
   SimulatedDepthEstimator(std::string name, const DepthErrorModel::Options& options,
                           std::uint64_t seed);
 
-  // InputError if the frame has no ground-truth depth or its size differs from the image's.
+  // InputError if the frame has no ground-truth depth or its size differs from the image's, or if
+  // the sequence has a photo/ folder without this frame's mask.
   cv::Mat Estimate(const io::InputFrame& frame) override;
   std::string Name() const override { return name_; }
   bool IsSensor() const override { return model_.options().sensor; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dropd/core/assert.h"
 #include "dropd/sim/texture_painter.h"
 
 namespace dropd::sim {
@@ -182,6 +183,7 @@ void PaintFurniture(SurfaceStyle style, TexturePainter* p, bool rich) {
 
 SurfaceTexture PaintSurface(SurfaceStyle style, double width_m, double height_m, double texel_size,
                             bool rich, std::mt19937* rng) {
+  DROPD_ASSERT(style != SurfaceStyle::kPhoto, "photo surfaces come from PhotoSurface");
   TexturePainter painter(width_m, height_m, texel_size, rng);
   switch (style) {
     case SurfaceStyle::kWall:
@@ -198,6 +200,22 @@ SurfaceTexture PaintSurface(SurfaceStyle style, double width_m, double height_m,
       break;
   }
   return {painter.canvas(), texel_size};
+}
+
+SurfaceTexture PhotoSurface(const cv::Mat& photo, double width_m, double height_m) {
+  DROPD_ASSERT(!photo.empty() && photo.type() == CV_8UC3, "photos are CV_8UC3");
+  DROPD_ASSERT(width_m > 0.0 && height_m > 0.0, "photo faces have a positive size");
+  // Cropping instead of stretching keeps the photo's proportions, as a print or a screen would.
+  const double aspect = width_m / height_m;
+  int cols = photo.cols;
+  int rows = static_cast<int>(std::lround(cols / aspect));
+  if (rows > photo.rows) {
+    rows = photo.rows;
+    cols = std::max(1, static_cast<int>(std::lround(rows * aspect)));
+  }
+  rows = std::max(1, rows);
+  const cv::Rect crop((photo.cols - cols) / 2, (photo.rows - rows) / 2, cols, rows);
+  return {photo(crop).clone(), width_m / cols};
 }
 
 }  // namespace dropd::sim

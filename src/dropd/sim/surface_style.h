@@ -21,6 +21,7 @@ enum class SurfaceStyle {
   kBook,       // coloured covers and spines with titles
   kScreen,     // a monitor showing windows of text
   kPaper,      // sheets with text on a table
+  kPhoto,      // a real photograph (PhotoSurface; PaintSurface cannot paint it)
 };
 
 struct SurfaceTexture {
@@ -29,7 +30,12 @@ struct SurfaceTexture {
 };
 
 // Paints a width_m x height_m face. `texel_size` is the default resolution; recipes may refine it.
+// kPhoto needs a photograph: use PhotoSurface.
 SurfaceTexture PaintSurface(SurfaceStyle style, double width_m, double height_m, double texel_size,
                             bool rich, std::mt19937* rng);
+
+// The kPhoto style: `photo` (CV_8UC3) centre-cropped to the face's aspect ratio at its own
+// resolution, so every texel is a photo pixel (texel size = width_m / cropped columns).
+SurfaceTexture PhotoSurface(const cv::Mat& photo, double width_m, double height_m);
 
 }  // namespace dropd::sim

@@ -1,7 +1,9 @@
 dropd_add_layer(slam
   SOURCES
     depth_noise_model.cc
+    depth_prior_preset.cc
     depth_scale_estimator.cc
+    depth_reliability_estimator.cc
     binary_io.cc
     checksummed_file.cc
     crc32.cc
@@ -35,6 +37,7 @@ dropd_add_layer(slam
     scale_pyramid.cc
     slam_system.cc
     tracker.cc
+    tracker_depth.cc
     triangulation.cc
     texture_generator.cc
     vocabulary.cc

@@ -28,7 +28,8 @@ struct BaObservation {
   double sqrt_info = 1.0;
   double depth = 0.0;  // 0 = no depth prior
   double inv_sigma_depth = 0.0;
-  bool outlier = false;
+  bool outlier = false;        // reprojection (or, joint loss, the whole observation) rejected
+  bool depth_outlier = false;  // split loss: the depth prior alone rejected
 };
 
 struct BaProblem {
@@ -45,24 +46,43 @@ struct BaSettings {
   int iterations_first = 5;
   int iterations_second = 10;
   double chi2_2d = 5.991;
-  double chi2_3d = 7.815;  // observations with depth: reprojection + depth prior
+  double chi2_3d = 7.815;  // observations with depth: reprojection + depth prior (joint loss)
   int num_threads = 1;
+  // Split loss (depth_noise_model.h): the prior is its own residual under a Cauchy kernel of this
+  // scale (sigmas) and is dropped past chi2_1d; otherwise one Huber kernel on the joint error.
+  bool split_depth = false;
+  double cauchy_scale = 1.0;
+  double chi2_1d = 3.841;
 };
+
+// The BA settings' depth-prior part from the depth noise model.
+void ApplyDepthPriorPolicy(const DepthNoiseModel& noise, BaSettings* settings);
 
 // What every BA solve reports; the local and global adjusters' statistics extend it.
 struct BaSummary {
   int depth_priors = 0;
+  int depth_outliers = 0;  // priors dropped by the split loss's 1-DOF test
   double initial_cost = 0.0;
   double final_cost = 0.0;
   double solve_ms = 0.0;
   bool aborted = false;
 };
 
+// Scales the information of the depth priors of one point's observations [first, end of list)
+// by their correlation and by the point's multi-view evidence (depth_noise_model.h).
+void WeighPriorsByEvidence(BaProblem& problem, std::size_t first, const DepthNoiseModel& noise,
+                           bool depth_is_sensor, int with_depth, const ScalePyramid& pyramid,
+                           double focal_px);
+
 // Builds the problem for `free_keyframes` and every point they observe; other keyframes observing
-// those points join as fixed. Origin keyframes are always fixed; if nothing would be fixed the oldest
+// those points join as fixed. Each depth prior's sigma is the keyframe's own estimate where it has
+// one (KeyFrame::depth_sigmas) and the noise model's otherwise, its information scaled down by the
+// correlation of the priors on the same point. Origin keyframes are always fixed; if nothing would be fixed the oldest
 // keyframe is, so the gauge never floats. Requires the map lock.
+// `focal_px` turns pixel sigmas into ray angles for the multi-view evidence weight.
 BaProblem CollectBaProblem(const std::vector<KeyFrame*>& free_keyframes, const ScalePyramid& pyramid,
-                           const DepthNoiseModel& noise, bool depth_is_sensor, bool use_depth);
+                           const DepthNoiseModel& noise, bool depth_is_sensor, bool use_depth,
+                           double focal_px);
 
 // Solves with Huber kernels; after the first pass, observations failing the chi-square tests are
 // marked outliers and excluded from the second pass. No lock needed.

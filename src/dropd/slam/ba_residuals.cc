@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+
 #include "dropd/core/so3.h"
 
 namespace dropd::slam {
@@ -114,6 +116,27 @@ bool ReprojectionDepthCost::Evaluate(double const* const* parameters, double* re
   }
   if (jacobians[1] != nullptr) {
     for (int k = 0; k < 3; ++k) jacobians[1][2 * 3 + k] = inv_sigma_depth_ * R(2, k);
+  }
+  return true;
+}
+
+bool DepthPriorCost::Evaluate(double const* const* parameters, double* residuals,
+                              double** jacobians) const {
+  const double* pose = parameters[0];
+  const Quatd q(pose[3], pose[0], pose[1], pose[2]);
+  const Eigen::Map<const Vec3d> X(parameters[1]);
+  const Vec3d p = q * X + Eigen::Map<const Vec3d>(pose + 4);
+  residuals[0] = (p.z() - depth_) * inv_sigma_depth_;
+  if (jacobians == nullptr) return true;
+  if (jacobians[0] != nullptr) {
+    // As in ReprojectionDepthCost's depth row.
+    const double row[7] = {0.0, 0.0, inv_sigma_depth_, inv_sigma_depth_ * p.y(),
+                           -inv_sigma_depth_ * p.x(), 0.0, 0.0};
+    std::copy(row, row + 7, jacobians[0]);
+  }
+  if (jacobians[1] != nullptr) {
+    const Mat3d R = q.toRotationMatrix();
+    for (int k = 0; k < 3; ++k) jacobians[1][k] = inv_sigma_depth_ * R(2, k);
   }
   return true;
 }

@@ -57,6 +57,20 @@ class ReprojectionDepthCost : public ceres::SizedCostFunction<3, 7, 3> {
   double sqrt_info_, depth_, inv_sigma_depth_, fx_, fy_, cx_, cy_;
 };
 
+// The depth prior alone: (depth of the point in the camera - measured depth) / sigma_d, for the
+// split loss (depth_noise_model.h), where the prior gets its own heavy-tailed kernel instead of
+// sharing the reprojection's.
+class DepthPriorCost : public ceres::SizedCostFunction<1, 7, 3> {
+ public:
+  DepthPriorCost(double depth, double inv_sigma_depth)
+      : depth_(depth), inv_sigma_depth_(inv_sigma_depth) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  double depth_, inv_sigma_depth_;
+};
+
 // Pose-graph manifold (quaternion x R^3, Ceres' own), for the autodiff pose-graph residual.
 inline ceres::Manifold* NewPoseManifold() {
   return new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>();

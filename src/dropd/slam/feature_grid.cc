@@ -10,12 +10,19 @@ namespace dropd::slam {
 FeatureGrid::FeatureGrid(const AlignedVector<Vec2d>& points, int width, int height,
                          double cell_size)
     : cell_size_(cell_size) {
-  DROPD_ASSERT(cell_size > 0.0, "grid cell size must be positive");
+  DROPD_ASSERT(cell_size >= 1.0, "grid cell size must be at least one pixel");
+  // Undistorted keypoints may lie a little outside the image; coordinates are clamped to one image
+  // size beyond each border so that a corrupt value (a fuzzed map file: 5e303) cannot size the
+  // grid. Points clamped there land in border cells, which queries still reach.
+  const auto clamp = [&](const Vec2d& p) {
+    return Vec2d(std::clamp(p.x(), -1.0 * width, 2.0 * width), std::clamp(p.y(), -1.0 * height, 2.0 * height));
+  };
   double max_x = width;
   double max_y = height;
   min_x_ = 0.0;
   min_y_ = 0.0;
-  for (const auto& p : points) {
+  for (const auto& point : points) {
+    const Vec2d p = clamp(point);
     min_x_ = std::min(min_x_, p.x());
     min_y_ = std::min(min_y_, p.y());
     max_x = std::max(max_x, p.x());
@@ -23,10 +30,11 @@ FeatureGrid::FeatureGrid(const AlignedVector<Vec2d>& points, int width, int heig
   }
   cols_ = static_cast<int>(std::ceil((max_x - min_x_) / cell_size_)) + 1;
   rows_ = static_cast<int>(std::ceil((max_y - min_y_) / cell_size_)) + 1;
-  cells_.assign(static_cast<std::size_t>(cols_ * rows_), {});
+  cells_.assign(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), {});
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
-    const int cx = static_cast<int>((points[i].x() - min_x_) / cell_size_);
-    const int cy = static_cast<int>((points[i].y() - min_y_) / cell_size_);
+    const Vec2d p = clamp(points[i]);
+    const int cx = static_cast<int>((p.x() - min_x_) / cell_size_);
+    const int cy = static_cast<int>((p.y() - min_y_) / cell_size_);
     cells_[static_cast<std::size_t>(cy * cols_ + cx)].push_back(i);
   }
 }

@@ -22,6 +22,7 @@ struct Frame {
   Timestamp timestamp = 0.0;
   std::shared_ptr<const FeatureSet> features;
   std::vector<double> depths;          // measured depth x current scale correction
+  std::vector<double> depth_sigmas;    // their sigma_d (noise model x reliability), 0 = none
   std::vector<MapPoint*> map_points;   // matches, nullptr = none
   std::vector<bool> outliers;          // set by pose optimisation
   Rigid3d T_cam_world;

@@ -1,13 +1,14 @@
 #include "dropd/slam/global_bundle_adjuster.h"
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 #include "dropd/slam/map_correction.h"
 
 namespace dropd::slam {
 
 void GlobalBundleAdjusterOptions::Check() const {
   if (iterations < 1) throw ConfigError("slam.loop.global_ba.iterations", "must be >= 1");
-  if (num_threads < 1) throw ConfigError("slam.loop.global_ba.num_threads", "must be >= 1");
+  CheckThreadCount("slam.loop.global_ba.num_threads", num_threads, 1);
 }
 
 GlobalBundleAdjuster::GlobalBundleAdjuster(const GlobalBundleAdjusterOptions& options,
@@ -20,12 +21,14 @@ GlobalBundleAdjustmentStats GlobalBundleAdjuster::Run(Map& map, const std::atomi
   BaProblem problem;
   {
     std::lock_guard lock(map.mutex());
-    problem = CollectBaProblem(map.KeyFrames(), pyramid_, noise_, depth_is_sensor_, options_.use_depth_priors);
+    problem = CollectBaProblem(map.KeyFrames(), pyramid_, noise_, depth_is_sensor_, options_.use_depth_priors,
+                               camera_.fx());
   }
   BaSettings settings;
   settings.iterations_first = options_.iterations;
   settings.iterations_second = options_.iterations;
   settings.num_threads = options_.num_threads;
+  ApplyDepthPriorPolicy(noise_, &settings);
   static_cast<BaSummary&>(stats) = SolveBaProblem(problem, camera_, settings, abort);
   stats.keyframes = static_cast<int>(problem.keyframes.size());
   stats.points = static_cast<int>(problem.points.size());

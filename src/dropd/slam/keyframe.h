@@ -34,6 +34,10 @@ class KeyFrame {
   std::size_t size() const { return features_->size(); }
   // Depth used for this keyframe's priors (measured depth after scale correction), 0 = none.
   const std::vector<double>& depths() const { return depths_; }
+  // Per-keypoint sigma_d of those depths from the online reliability estimate
+  // (depth_reliability_estimator.h); empty or 0 = the depth noise model's own.
+  const std::vector<double>& depth_sigmas() const { return depth_sigmas_; }
+  void SetDepthSigmas(std::vector<double> sigmas) { depth_sigmas_ = std::move(sigmas); }
 
   const Rigid3d& T_cam_world() const { return T_cam_world_; }
   const Rigid3d& T_world_cam() const { return T_world_cam_; }
@@ -108,6 +112,7 @@ class KeyFrame {
   Timestamp timestamp_;
   std::shared_ptr<const FeatureSet> features_;
   std::vector<double> depths_;
+  std::vector<double> depth_sigmas_;
   Rigid3d T_cam_world_;
   Rigid3d T_world_cam_;
   std::vector<MapPoint*> map_points_;

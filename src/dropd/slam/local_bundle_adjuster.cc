@@ -1,6 +1,7 @@
 #include "dropd/slam/local_bundle_adjuster.h"
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 #include "dropd/slam/ba_problem.h"
 
 namespace dropd::slam {
@@ -11,7 +12,7 @@ void LocalBundleAdjusterOptions::Check() const {
   if (iterations_second < 0) throw ConfigError("slam.local_ba.iterations_second", "must be >= 0");
   if (!(chi2_2d > 0.0)) throw ConfigError("slam.local_ba.chi2_2d", "must be positive");
   if (!(chi2_3d > 0.0)) throw ConfigError("slam.local_ba.chi2_3d", "must be positive");
-  if (num_threads < 1) throw ConfigError("slam.local_ba.num_threads", "must be >= 1");
+  CheckThreadCount("slam.local_ba.num_threads", num_threads, 1);
 }
 
 LocalBundleAdjuster::LocalBundleAdjuster(const LocalBundleAdjusterOptions& options,
@@ -32,7 +33,8 @@ LocalBundleAdjustmentStats LocalBundleAdjuster::Run(Map& map, KeyFrame* keyframe
     if (keyframe->IsBad()) return stats;
     std::vector<KeyFrame*> window{keyframe};
     for (KeyFrame* kf : keyframe->BestCovisibles(options_.max_local_keyframes - 1)) window.push_back(kf);
-    problem = CollectBaProblem(window, pyramid_, depth_noise_, depth_is_sensor_, options_.use_depth_priors);
+    problem = CollectBaProblem(window, pyramid_, depth_noise_, depth_is_sensor_, options_.use_depth_priors,
+                               camera_.fx());
   }
   if (problem.points.empty()) return stats;
   BaSettings settings;
@@ -41,6 +43,7 @@ LocalBundleAdjustmentStats LocalBundleAdjuster::Run(Map& map, KeyFrame* keyframe
   settings.chi2_2d = options_.chi2_2d;
   settings.chi2_3d = options_.chi2_3d;
   settings.num_threads = options_.num_threads;
+  ApplyDepthPriorPolicy(depth_noise_, &settings);
   static_cast<BaSummary&>(stats) = SolveBaProblem(problem, camera_, settings, abort);
   std::lock_guard lock(map.mutex());
   stats.removed_observations = WriteBackBaProblem(problem, pyramid_);

@@ -145,7 +145,11 @@ bool LocalMapper::TriangulatePair(KeyFrame* kf1, KeyFrame* kf2, int i1, int i2) 
   const double d1 = kf1->depths()[i1];
   const double d2 = kf2->depths()[i2];
   std::optional<Vec3d> point;
-  if (cos_parallax > 0.0 && cos_parallax < options_.min_parallax_cos) {
+  const bool from_parallax = cos_parallax > 0.0 && cos_parallax < options_.min_parallax_cos;
+  // With the split depth loss the network is doubted: a point the views triangulate is not
+  // rejected for disagreeing with it (that disagreement is what the point is there to correct).
+  const bool check_depth = !(from_parallax && depth_noise_.split());
+  if (from_parallax) {
     point = TriangulateTwoView(camera_, kf1->T_cam_world(), f1.keypoints[i1], kf2->T_cam_world(),
                                f2.keypoints[i2]);
   } else if (d1 > 0.0) {
@@ -161,7 +165,9 @@ bool LocalMapper::TriangulatePair(KeyFrame* kf1, KeyFrame* kf2, int i1, int i2) 
     const int level = kf->features().levels[idx];
     const double err2 = (camera_.ProjectUndistorted(p) - kf->features().keypoints[idx]).squaredNorm();
     if (err2 * pyramid_.inv_sigma2[level] > options_.chi2_2d) return false;
-    if (d > 0.0 && std::abs(p.z() - d) > 2.0 * depth_noise_.Sigma(d, depth_is_sensor_)) return false;
+    if (check_depth && d > 0.0 && std::abs(p.z() - d) > 2.0 * depth_noise_.Sigma(d, depth_is_sensor_)) {
+      return false;
+    }
   }
   const double dist1 = (*point - kf1->camera_center()).norm();
   const double dist2 = (*point - kf2->camera_center()).norm();

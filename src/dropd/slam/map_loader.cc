@@ -62,7 +62,7 @@ MapFileInfo ReadHeader(BinaryReader& in) {
   info.grid_cell_px = in.Get<double>();
   info.covisibility_min_shared = in.Get<int32_t>();
   if (!(info.pyramid_scale_factor > 1.0) || info.pyramid_levels < 1 ||
-      info.pyramid_levels > map_file::kMaxPyramidLevels || !(info.grid_cell_px > 0.0) ||
+      info.pyramid_levels > map_file::kMaxPyramidLevels || !(info.grid_cell_px >= 1.0 && info.grid_cell_px <= 1024.0) ||
       info.covisibility_min_shared < 1) {
     in.Fail("invalid pyramid, grid or covisibility settings");
   }
@@ -100,6 +100,12 @@ Rigid3d ReadPose(BinaryReader& in) {
   return Rigid3d(rotation, t);
 }
 
+// Keypoints are image positions: undistortion moves them a little, never a whole image away.
+bool NearImage(const Vec2d& p, const PinholeCamera& camera) {
+  return Finite(p) && p.x() >= -camera.width() && p.x() <= 2.0 * camera.width() && p.y() >= -camera.height() &&
+         p.y() <= 2.0 * camera.height();
+}
+
 void ReadFeatures(BinaryReader& in, const MapFileInfo& info, KeyFrameRecord* kf) {
   const std::size_t n = in.GetCount(map_file::kFeatureBytes, "keypoint");
   FeatureSet& f = *kf->features;
@@ -115,7 +121,8 @@ void ReadFeatures(BinaryReader& in, const MapFileInfo& info, KeyFrameRecord* kf)
     f.colors.push_back(color);
     kf->depths.push_back(in.Get<double>());
     kf->point_ids.push_back(in.Get<uint64_t>());
-    if (!Finite(f.keypoints.back()) || !Finite(f.raw_keypoints.back()) || f.levels.back() < 0 ||
+    if (!NearImage(f.keypoints.back(), info.camera) || !NearImage(f.raw_keypoints.back(), info.camera) ||
+        f.levels.back() < 0 ||
         f.levels.back() >= info.pyramid_levels || !std::isfinite(f.angles.back()) ||
         !(f.depths.back() >= 0.0) || !std::isfinite(f.depths.back()) ||
         !(kf->depths.back() >= 0.0) || !std::isfinite(kf->depths.back())) {

@@ -1,5 +1,7 @@
 #include "dropd/slam/place_verifier.h"
 
+#include <cmath>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
@@ -73,9 +75,10 @@ int PlaceVerifier::Optimise(Frame& query) const {
     obs.point_world = mp->position();
     obs.pixel = query.features->keypoints[i];
     obs.inv_sigma2_px = pyramid_.inv_sigma2[query.features->levels[i]];
-    if (query.depths[i] > 0.0) {
+    if (depth_noise_.HasPrior(query.depths[i])) {
       obs.depth = query.depths[i];
-      obs.inv_sigma_depth = depth_noise_.InvSigma(obs.depth, depth_is_sensor_);
+      const double pixel_sigma = std::sqrt(pyramid_.sigma2[query.features->levels[i]]);
+      obs.inv_sigma_depth = depth_noise_.InvSigma(obs.depth, depth_is_sensor_, pixel_sigma);
     }
     observations.push_back(obs);
     indices.push_back(static_cast<int>(i));

@@ -14,6 +14,8 @@ void PoseOptimizerOptions::Check() const {
   if (!(chi2_2d > 0.0)) throw ConfigError("slam.pose_optimizer.chi2_2d", "must be positive");
   if (!(chi2_3d > 0.0)) throw ConfigError("slam.pose_optimizer.chi2_3d", "must be positive");
   if (!(initial_lambda >= 0.0)) throw ConfigError("slam.pose_optimizer.initial_lambda", "must be >= 0");
+  if (!(depth_cauchy_scale > 0.0)) throw ConfigError("slam.depth_noise.cauchy_scale", "must be positive");
+  if (!(chi2_1d > 0.0)) throw ConfigError("slam.depth_noise.chi2_1d", "must be positive");
 }
 
 PoseOptimizer::PoseOptimizer(const PoseOptimizerOptions& options, const PinholeCamera& camera)
@@ -44,6 +46,68 @@ double PoseOptimizer::Chi2(const Rigid3d& T_cam_world, const PoseObservation& ob
   return r.squaredNorm();
 }
 
+PoseOptimizer::Robustified PoseOptimizer::Robustify(const Vec3d& r, const PoseObservation& obs,
+                                                     bool robust, bool depth_on) const {
+  const auto huber = [](double chi2, double delta2, Robustified* out, double* w) {
+    if (chi2 <= delta2) {
+      out->cost += chi2;
+      *w = 1.0;
+    } else {
+      out->cost += 2.0 * std::sqrt(delta2 * chi2) - delta2;
+      *w = std::sqrt(delta2 / chi2);
+    }
+  };
+  Robustified out;
+  const bool has_depth = obs.depth > 0.0 && depth_on;
+  if (!options_.split_depth) {
+    const double chi2 = r.head<2>().squaredNorm() + (has_depth ? r(2) * r(2) : 0.0);
+    const double delta2 = has_depth ? options_.chi2_3d : options_.chi2_2d;
+    huber(chi2, robust ? delta2 : std::numeric_limits<double>::infinity(), &out, &out.w_px);
+    out.w_depth = has_depth ? out.w_px : 0.0;
+    return out;
+  }
+  huber(r.head<2>().squaredNorm(), robust ? options_.chi2_2d : std::numeric_limits<double>::infinity(),
+        &out, &out.w_px);
+  out.w_depth = 0.0;
+  if (has_depth) {
+    const double c2 = options_.depth_cauchy_scale * options_.depth_cauchy_scale;
+    const double s = r(2) * r(2);
+    out.cost += c2 * std::log1p(s / c2);
+    out.w_depth = 1.0 / (1.0 + s / c2);
+  }
+  return out;
+}
+
+double PoseOptimizer::TotalCost(const Rigid3d& T, const std::vector<PoseObservation>& observations,
+                                const PoseOptimizationResult& state, bool robust) const {
+  double cost = 0.0;
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    if (state.outliers[i]) continue;
+    if ((T * observations[i].point_world).z() <= 0.0) return std::numeric_limits<double>::infinity();
+    Vec3d r;
+    Linearize(T, observations[i], &r, nullptr);
+    cost += Robustify(r, observations[i], robust, !state.depth_outliers[i]).cost;
+  }
+  return cost;
+}
+
+void PoseOptimizer::Classify(const std::vector<PoseObservation>& observations,
+                             PoseOptimizationResult* state) const {
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    const PoseObservation& obs = observations[i];
+    if (!options_.split_depth) {
+      const double bound = obs.depth > 0.0 ? options_.chi2_3d : options_.chi2_2d;
+      state->outliers[i] = !(Chi2(state->T_cam_world, obs) <= bound);
+      continue;
+    }
+    const Vec3d p = state->T_cam_world * obs.point_world;
+    Vec3d r;
+    Linearize(state->T_cam_world, obs, &r, nullptr);
+    state->outliers[i] = p.z() <= 0.0 || !(r.head<2>().squaredNorm() <= options_.chi2_2d);
+    state->depth_outliers[i] = obs.depth > 0.0 && !(r(2) * r(2) <= options_.chi2_1d);
+  }
+}
+
 PoseOptimizationResult PoseOptimizer::Optimize(const Rigid3d& initial_T_cam_world,
                                                const std::vector<PoseObservation>& observations,
                                                const std::vector<bool>& initial_outliers) const {
@@ -51,28 +115,12 @@ PoseOptimizationResult PoseOptimizer::Optimize(const Rigid3d& initial_T_cam_worl
   result.T_cam_world = initial_T_cam_world;
   const std::size_t n = observations.size();
   result.outliers = initial_outliers.size() == n ? initial_outliers : std::vector<bool>(n, false);
+  result.depth_outliers.assign(n, false);
   if (n == 0) return result;
-
-  // Robust cost of the current inlier set; Huber on the whitened residual norm.
-  const auto cost_of = [&](const Rigid3d& T, bool robust) {
-    double cost = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (result.outliers[i]) continue;
-      const double chi2 = Chi2(T, observations[i]);
-      const double delta2 = observations[i].depth > 0.0 ? options_.chi2_3d : options_.chi2_2d;
-      if (!robust || chi2 <= delta2) {
-        cost += chi2;
-      } else {
-        cost += 2.0 * std::sqrt(delta2 * chi2) - delta2;
-      }
-    }
-    return cost;
-  };
-
   for (int round = 0; round < options_.rounds; ++round) {
     const bool robust = options_.robust_in_last_round || round < options_.rounds - 1;
     double lambda = options_.initial_lambda;
-    double cost = cost_of(result.T_cam_world, robust);
+    double cost = TotalCost(result.T_cam_world, observations, result, robust);
     for (int it = 0; it < options_.iterations_per_round; ++it) {
       Mat6d H = Mat6d::Zero();
       Vec6d b = Vec6d::Zero();
@@ -81,11 +129,10 @@ PoseOptimizationResult PoseOptimizer::Optimize(const Rigid3d& initial_T_cam_worl
         Vec3d r;
         Mat36d J;
         Linearize(result.T_cam_world, observations[i], &r, &J);
-        const double chi2 = r.squaredNorm();
-        const double delta2 = observations[i].depth > 0.0 ? options_.chi2_3d : options_.chi2_2d;
-        const double w = (!robust || chi2 <= delta2) ? 1.0 : std::sqrt(delta2 / chi2);
-        H.noalias() += w * J.transpose() * J;
-        b.noalias() += w * J.transpose() * r;
+        const Robustified w = Robustify(r, observations[i], robust, !result.depth_outliers[i]);
+        const Vec3d weights(w.w_px, w.w_px, w.w_depth);
+        H.noalias() += J.transpose() * weights.asDiagonal() * J;
+        b.noalias() += J.transpose() * weights.asDiagonal() * r;
       }
       bool improved = false;
       for (int attempt = 0; attempt < 5 && !improved; ++attempt) {
@@ -94,7 +141,7 @@ PoseOptimizationResult PoseOptimizer::Optimize(const Rigid3d& initial_T_cam_worl
         const Vec6d delta = H_damped.ldlt().solve(-b);
         if (!delta.allFinite()) break;
         const Rigid3d candidate = Rigid3d::Exp(delta) * result.T_cam_world;
-        const double new_cost = cost_of(candidate, robust);
+        const double new_cost = TotalCost(candidate, observations, result, robust);
         if (new_cost <= cost) {
           result.T_cam_world = candidate;
           improved = true;
@@ -108,12 +155,8 @@ PoseOptimizationResult PoseOptimizer::Optimize(const Rigid3d& initial_T_cam_worl
       }
       if (!improved) break;
     }
-    // Re-classify every observation (outliers may come back) against the chi-square bound.
-    for (std::size_t i = 0; i < n; ++i) {
-      const double chi2 = Chi2(result.T_cam_world, observations[i]);
-      const double bound = observations[i].depth > 0.0 ? options_.chi2_3d : options_.chi2_2d;
-      result.outliers[i] = !(chi2 <= bound);
-    }
+    // Re-classify every observation (outliers may come back) against the chi-square bounds.
+    Classify(observations, &result);
     result.final_cost = cost;
   }
   result.num_inliers = 0;

@@ -29,6 +29,13 @@ struct PoseOptimizerOptions {
   bool robust_in_last_round = false;  // ORB-SLAM-style: drop the kernel once outliers are out
   double initial_lambda = 1e-4;     // LM damping relative to the Hessian diagonal
   double convergence_step = 1e-9;   // stop when the update norm falls below this
+  // Split depth loss (depth_noise_model.h): the depth row gets its own Cauchy kernel of this scale
+  // (sigmas) in every round and is switched off past chi2_1d; whether a match is an inlier is then
+  // decided by its reprojection alone, so a wrong network depth cannot reject a good match. Set
+  // by the system from slam.depth_noise.loss, not read from the config directly.
+  bool split_depth = false;
+  double depth_cauchy_scale = 1.0;
+  double chi2_1d = 3.841;
 
   void Check() const;
 };
@@ -36,6 +43,7 @@ struct PoseOptimizerOptions {
 struct PoseOptimizationResult {
   Rigid3d T_cam_world;
   std::vector<bool> outliers;
+  std::vector<bool> depth_outliers;  // split loss: depth prior switched off, match kept
   int num_inliers = 0;
   double final_cost = 0.0;
 };
@@ -56,6 +64,16 @@ class PoseOptimizer {
 
  private:
   double Chi2(const Rigid3d& T_cam_world, const PoseObservation& obs) const;
+  // Robust cost of one observation and the IRLS weights of its pixel and depth rows.
+  struct Robustified {
+    double cost = 0.0;
+    double w_px = 1.0;
+    double w_depth = 1.0;
+  };
+  Robustified Robustify(const Vec3d& r, const PoseObservation& obs, bool robust, bool depth_on) const;
+  double TotalCost(const Rigid3d& T, const std::vector<PoseObservation>& observations,
+                   const PoseOptimizationResult& state, bool robust) const;
+  void Classify(const std::vector<PoseObservation>& observations, PoseOptimizationResult* state) const;
 
   PoseOptimizerOptions options_;
   PinholeCamera camera_;

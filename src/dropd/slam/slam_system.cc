@@ -13,7 +13,7 @@ void SystemOptions::Check() const {
   if (keyframe_queue_capacity < 1) throw ConfigError("slam.keyframe_queue_capacity", "must be >= 1");
   if (!(pyramid_scale_factor > 1.0)) throw ConfigError("slam.pyramid_scale_factor", "must be > 1");
   if (pyramid_levels < 1 || pyramid_levels > 16) throw ConfigError("slam.pyramid_levels", "must be in [1, 16]");
-  if (!(grid_cell_px > 0.0)) throw ConfigError("slam.grid_cell_px", "must be positive");
+  if (!(grid_cell_px >= 1.0 && grid_cell_px <= 1024.0)) throw ConfigError("slam.grid_cell_px", "must be in [1, 1024] pixels");
   tracking.Check();
   mapping.Check();
   matcher.Check();
@@ -46,6 +46,9 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
   const DepthNoiseModel noise(options_.depth_noise);
   TrackerOptions tracking = options_.tracking;
   tracking.localization_only = options_.localization_only;
+  tracking.pose.split_depth = noise.split();
+  tracking.pose.depth_cauchy_scale = options_.depth_noise.cauchy_scale;
+  tracking.pose.chi2_1d = options_.depth_noise.chi2_1d;
   tracker_ = std::make_unique<Tracker>(tracking, map_.get(), camera_, bounds_, pyramid_,
                                        options_.matcher, noise, depth_is_sensor);
   mapper_ = std::make_unique<LocalMapper>(options_.mapping, map_.get(), camera_, bounds_, pyramid_,
@@ -61,12 +64,12 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
   }
   if (options_.loop.enabled) {
     loop_closer_ = std::make_unique<LoopCloser>(options_.loop, map_.get(), database_.get(), camera_, bounds_,
-                                                pyramid_, options_.matcher, options_.tracking.pose,
+                                                pyramid_, options_.matcher, tracking.pose,
                                                 noise, depth_is_sensor);
   }
   if (options_.relocalisation) {
     relocalizer_ = std::make_unique<Relocalizer>(options_.relocaliser, database_.get(), camera_, bounds_,
-                                                 pyramid_, options_.matcher, options_.tracking.pose,
+                                                 pyramid_, options_.matcher, tracking.pose,
                                                  noise, depth_is_sensor);
     tracker_->SetRelocalizer([this](Frame& frame) { return relocalizer_->Relocalize(frame); });
   }

@@ -36,6 +36,7 @@ void TrackerOptions::Check() const {
   if (new_points_min < 0) throw ConfigError("slam.tracking.new_points_min", "must be >= 0");
   pose.Check();
   depth_scale.Check();
+  depth_reliability.Check();
 }
 
 Tracker::Tracker(const TrackerOptions& options, Map* map, const PinholeCamera& camera,
@@ -51,7 +52,9 @@ Tracker::Tracker(const TrackerOptions& options, Map* map, const PinholeCamera& c
       projection_matcher_(matcher_options, camera, bounds, pyramid),
       descriptor_matcher_(matcher_options, pyramid),
       pose_optimizer_(options.pose, camera),
-      depth_scale_(options.depth_scale) {
+      depth_scale_(options.depth_scale),
+      reliability_(options.depth_reliability, camera.width(), camera.height(),
+                   depth_noise.options().predicted_relative) {
   std::lock_guard lock(map_->mutex());
   if (map_->NumKeyFrames() > 0) {
     // A loaded map: the first frames have to be relocalised in it.
@@ -67,6 +70,7 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
   if (map_->big_change_index() != seen_map_change_) ResyncWithMap();
   Frame frame(frame_index, timestamp, std::move(features));
   ApplyDepthScale(frame, depth_scale_.Prediction());
+  AssignDepthSigmas(frame);
   TrackingResult result;
   result.frame_index = frame_index;
   result.timestamp = timestamp;
@@ -92,7 +96,7 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
       if (ok) result.method = "relocalisation";
     }
     int inliers = ok ? TrackLocalMap(frame) : 0;
-    if (inliers >= options_.min_inliers_weak) UpdateDepthScale(frame);
+    if (inliers >= options_.min_inliers_weak) UpdateDepth(frame);
     if (inliers >= options_.min_inliers_ok) {
       state_ = TrackingState::kOk;
     } else if (inliers >= options_.min_inliers_weak) {
@@ -133,6 +137,7 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
   result.state = state_;
   result.matches = frame.NumMatches();
   result.depth_scale = depth_scale_.Prediction();
+  result.depth_sigma_factor = reliability_.FrameFactor();
   if (frame.has_pose) {
     result.T_world_cam = frame.T_cam_world.Inverse();
     last_known_T_cam_world_ = frame.T_cam_world;
@@ -141,11 +146,6 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
   last_frame_ = std::move(frame);
   result.tracking_ms = timer.ElapsedMs();
   return result;
-}
-
-void Tracker::ApplyDepthScale(Frame& frame, double factor) const {
-  const auto& raw = frame.features->depths;
-  for (std::size_t i = 0; i < frame.size(); ++i) frame.depths[i] = raw[i] * factor;
 }
 
 bool Tracker::Initialize(Frame& frame) {
@@ -161,6 +161,7 @@ bool Tracker::Initialize(Frame& frame) {
   frame.has_pose = true;
   KeyFrame* kf = map_->CreateKeyFrame(frame.id, frame.timestamp, frame.features, frame.depths,
                                       frame.T_cam_world, component_);
+  kf->SetDepthSigmas(frame.depth_sigmas);
   for (std::size_t i = 0; i < frame.size(); ++i) {
     if (frame.depths[i] <= 0.0) continue;
     const Vec3d p_world = frame.PointInCamera(static_cast<int>(i), camera_);
@@ -211,9 +212,12 @@ int Tracker::OptimizePose(Frame& frame) {
     obs.point_world = mp->position();
     obs.pixel = frame.features->keypoints[i];
     obs.inv_sigma2_px = pyramid_.inv_sigma2[frame.features->levels[i]];
-    if (options_.pose_depth_residuals && frame.depths[i] > 0.0) {
+    if (depth_noise_.options().point_uncertainty_in_tracking) {
+      obs.inv_sigma2_px = 1.0 / (1.0 / obs.inv_sigma2_px + PointPixelVariance(*mp, frame));
+    }
+    if (options_.pose_depth_residuals && depth_noise_.HasPrior(frame.depths[i])) {
       obs.depth = frame.depths[i];
-      obs.inv_sigma_depth = depth_noise_.InvSigma(obs.depth, depth_is_sensor_);
+      obs.inv_sigma_depth = 1.0 / DepthSigma(frame, static_cast<int>(i));
     }
     observations.push_back(obs);
     indices.push_back(static_cast<int>(i));
@@ -315,24 +319,6 @@ int Tracker::MatchLocalPoints(Frame& frame) {
   return projection_matcher_.MatchCandidates(frame, candidates, options_.local_map_radius_factor);
 }
 
-void Tracker::UpdateDepthScale(Frame& frame) {
-  if (options_.depth_scale.mode != DepthScaleMode::kMapConsistent) return;
-  std::vector<double> map_depths;
-  std::vector<double> raw_depths;
-  for (std::size_t i = 0; i < frame.size(); ++i) {
-    MapPoint* mp = frame.map_points[i];
-    const double raw = frame.features->depths[i];
-    if (mp == nullptr || raw <= 0.0) continue;
-    map_depths.push_back((frame.T_cam_world * mp->position()).z());
-    raw_depths.push_back(raw);
-  }
-  if (auto factor = depth_scale_.Update(map_depths, raw_depths)) {
-    ApplyDepthScale(frame, *factor);
-    // The pose was estimated with the predicted factor; refine it with the corrected depths.
-    OptimizePose(frame);
-  }
-}
-
 bool Tracker::NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle) const {
   const std::size_t since_last = frame.id - last_keyframe_frame_;
   const int min_obs = map_->NumKeyFrames() <= 2 ? 2 : 3;
@@ -362,6 +348,7 @@ KeyFrame* Tracker::CreateKeyFrame(Frame& frame) {
   const int component = reference_keyframe_ ? reference_keyframe_->component() : component_;
   KeyFrame* kf = map_->CreateKeyFrame(frame.id, frame.timestamp, frame.features, frame.depths,
                                       frame.T_cam_world, component);
+  kf->SetDepthSigmas(frame.depth_sigmas);
   for (std::size_t i = 0; i < frame.size(); ++i) {
     if (frame.map_points[i] != nullptr) kf->AddMapPoint(static_cast<int>(i), frame.map_points[i]);
   }

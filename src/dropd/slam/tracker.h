@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dropd/slam/depth_noise_model.h"
+#include "dropd/slam/depth_reliability_estimator.h"
 #include "dropd/slam/depth_scale_estimator.h"
 #include "dropd/slam/descriptor_matcher.h"
 #include "dropd/slam/frame.h"
@@ -64,8 +65,17 @@ class Tracker {
   void UpdateLocalPoints(const Frame& frame);
   int MatchLocalPoints(Frame& frame);
   int OptimizePose(Frame& frame);
-  void UpdateDepthScale(Frame& frame);
+  // Depth handling (tracker_depth.cc): scale correction, the per-keypoint sigma_d of the frame,
+  // and the online reliability estimate that feeds it. UpdateDepth re-optimises the pose when
+  // either changed.
+  void UpdateDepth(Frame& frame);
+  bool UpdateDepthScale(Frame& frame);
+  bool UpdateDepthReliability(const Frame& frame);
   void ApplyDepthScale(Frame& frame, double factor) const;
+  void AssignDepthSigmas(Frame& frame) const;
+  double DepthSigma(const Frame& frame, int i) const;
+  // Pixel variance that a map point's own depth uncertainty adds to a match in `frame`.
+  double PointPixelVariance(const MapPoint& mp, const Frame& frame) const;
   bool NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle) const;
   KeyFrame* CreateKeyFrame(Frame& frame);
   void Record(const Frame& frame, TrackingState state);
@@ -82,6 +92,7 @@ class Tracker {
   DescriptorMatcher descriptor_matcher_;
   PoseOptimizer pose_optimizer_;
   DepthScaleEstimator depth_scale_;
+  DepthReliabilityEstimator reliability_;
   Relocalizer relocalizer_;
 
   TrackingState state_ = TrackingState::kNotInitialized;

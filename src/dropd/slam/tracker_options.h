@@ -3,6 +3,7 @@
 // Options of the tracking thread: initialisation, the three tracking strategies, the tracking
 // quality thresholds and the keyframe policy (RGB-D flavour of ORB-SLAM's rules).
 
+#include "dropd/slam/depth_reliability_estimator.h"
 #include "dropd/slam/depth_scale_estimator.h"
 #include "dropd/slam/pose_optimizer.h"
 
@@ -42,6 +43,7 @@ struct TrackerOptions {
   bool localization_only = false;
   PoseOptimizerOptions pose;
   DepthScaleOptions depth_scale;
+  DepthReliabilityOptions depth_reliability;
 
   void Check() const;
 };

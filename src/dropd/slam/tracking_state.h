@@ -24,6 +24,7 @@ struct TrackingResult {
   int matches = 0;
   int inliers = 0;
   double depth_scale = 1.0;     // factor applied to this frame's depths
+  double depth_sigma_factor = 1.0;  // online reliability: sigma_d / nominal, frame-wide
   std::string method;           // "init", "motion_model", "reference_keyframe", "relocalisation"
   KeyFrame* new_keyframe = nullptr;
   double tracking_ms = 0.0;

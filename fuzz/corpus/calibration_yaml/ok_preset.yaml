@@ -1,0 +1,1 @@
+camera: {preset: tum_fr2}

@@ -1,0 +1,2 @@
+camera: {preset: tum_fr1}
+masking: {dynamic_classes: [p“Œn]}

@@ -1,0 +1,2 @@
+keypoints:
+  budget: many
