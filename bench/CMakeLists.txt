@@ -41,10 +41,7 @@ target_link_libraries(backend_bench PRIVATE dropd::app CLI11::CLI11 dropd_compil
 set_target_properties(backend_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 # Baseline of docs/results.md: OpenCV contrib's frame-to-frame RGB-D odometry on the same depth.
-find_package(OpenCV QUIET COMPONENTS rgbd)
-if(OpenCV_rgbd_FOUND)
-  add_executable(rgbd_odometry_baseline rgbd_odometry_baseline.cc)
-  target_link_libraries(rgbd_odometry_baseline PRIVATE dropd::perception dropd::io CLI11::CLI11
-                                                       opencv_rgbd dropd_compile_options)
-  set_target_properties(rgbd_odometry_baseline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-endif()
+add_executable(rgbd_odometry_baseline rgbd_odometry_baseline.cc)
+target_link_libraries(rgbd_odometry_baseline PRIVATE dropd::eval dropd::perception dropd::io CLI11::CLI11
+                                                     dropd_compile_options)
+set_target_properties(rgbd_odometry_baseline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

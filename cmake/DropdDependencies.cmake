@@ -1,5 +1,5 @@
 # Every dependency comes from Debian 12 packages (see scripts/install_deps.sh).
-find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs videoio features2d calib3d dnn)
+find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs videoio features2d calib3d dnn rgbd)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.0 REQUIRED)
 find_package(yaml-cpp REQUIRED)

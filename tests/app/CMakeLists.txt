@@ -13,6 +13,7 @@ dropd_add_test_suite(dropd_app_tests
     relocalisation_test.cc
     report_test.cc
     run_signal_test.cc
+    structured_depth_run_test.cc
     suite_benchmark_test.cc
   LIBS
     dropd::app

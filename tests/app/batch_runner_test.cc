@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "app/dropd_cli.h"
@@ -258,7 +258,11 @@ runs:
     const fs::path folder = dir / "out" / "good" / run;
     ASSERT_TRUE(BatchRunner::IsDone(folder)) << folder;
     const auto metrics = nlohmann::json::parse(ReadAll(folder / "metrics.json"));
-    EXPECT_LT(app::MetricsAte(metrics, "se3"), 0.1);  // the synthetic camera moves about a metre
+    // Simulated network depth on 20 frames: well below what a frozen camera scores.
+    const double frozen = dropd::testing::FrozenCameraAte(seq / "groundtruth.txt");
+    std::printf("batch run %s: ATE se3 %.1f mm, frozen camera %.1f mm\n", run,
+                1000 * app::MetricsAte(metrics, "se3"), 1000 * frozen);
+    EXPECT_LT(app::MetricsAte(metrics, "se3"), 0.35 * frozen);  // measured 3.2 vs 16.4 mm
   }
   EXPECT_THAT(ReadAll(dir / "out" / "broken" / BatchRunner::kErrorFile),
               HasSubstr("no_such_sequence"));

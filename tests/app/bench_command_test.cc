@@ -169,11 +169,21 @@ TEST(BenchCommandTest, TumBenchOnClipAndSyntheticSequence) {
   EXPECT_THAT(r.out, Not(HasSubstr("fr1_xyz (rgbd_dataset_freiburg1_xyz): not found")));
   const auto json = nlohmann::json::parse(ReadAll(out / "results.json"));
   ASSERT_EQ(json["sequences"].size(), 2u);
-  // Sensor depth on 37 frames of fr1/xyz: millimetre-level, far below the 0.39 m the camera moves.
+  // Sensor depth on 37 frames of fr1/xyz: millimetre-level, a fraction of what a camera frozen at
+  // its first pose scores over the clip's time span (and likewise on the synthetic room).
   const double xyz_ate = json["sequences"][0]["results"][0]["median_ate_se3"].get<double>();
+  const auto [begin, end] = dropd::testing::ListTimeSpan(clip / "rgb.txt");
+  const double xyz_frozen = dropd::testing::FrozenCameraAte(clip / "groundtruth.txt", begin, end);
+  const double room_ate = json["sequences"][1]["results"][0]["median_ate_se3"].get<double>();
+  const double room_frozen =
+      dropd::testing::FrozenCameraAte(root / "synth_room" / "groundtruth.txt");
+  std::printf(
+      "bench tum: fr1/xyz clip %.1f mm (frozen %.1f mm), synth_room %.1f mm (frozen %.1f mm)\n",
+      1000 * xyz_ate, 1000 * xyz_frozen, 1000 * room_ate, 1000 * room_frozen);
   EXPECT_GT(xyz_ate, 0.0);
-  EXPECT_LT(xyz_ate, 0.05);
-  EXPECT_LT(json["sequences"][1]["results"][0]["median_ate_se3"].get<double>(), 0.05);
+  EXPECT_LT(xyz_ate, 0.1 * xyz_frozen);     // measured 5.6 vs 120 mm
+
+  EXPECT_LT(room_ate, 0.25 * room_frozen);  // measured 1.2 vs 16.4 mm
 }
 
 }  // namespace

@@ -1,10 +1,15 @@
 #include "app/dropd_cli.h"
 
+#include "dropd/io/tum_trajectory_io.h"
+
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <utility>
 
 namespace dropd::testing {
 
@@ -31,6 +36,43 @@ CliResult RunDropd(const std::string& args, const std::filesystem::path& dir) {
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return result;
+}
+
+double FrozenCameraAte(const std::filesystem::path& groundtruth, double begin, double end) {
+  io::Trajectory truth;
+  for (const auto& pose : io::ReadTumTrajectory(groundtruth)) {
+    if (pose.timestamp >= begin && pose.timestamp <= end) truth.push_back(pose);
+  }
+  if (truth.empty()) return 0.0;
+  Vec3d mean = Vec3d::Zero();
+  for (const auto& pose : truth) mean += pose.T_world_cam.translation();
+  mean /= static_cast<double>(truth.size());
+  double sum_sq = 0.0;
+  for (const auto& pose : truth) sum_sq += (pose.T_world_cam.translation() - mean).squaredNorm();
+  return std::sqrt(sum_sq / static_cast<double>(truth.size()));
+}
+
+std::pair<double, double> ListTimeSpan(const std::filesystem::path& list) {
+  std::ifstream in(list);
+  std::string line;
+  double first = 0.0, last = 0.0;
+  bool any = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const double t = std::stod(line);
+    if (!any) first = t;
+    last = t;
+    any = true;
+  }
+  return {first, last};
+}
+
+CliResult RenderTinySequence(const std::filesystem::path& root, int frames) {
+  std::filesystem::remove_all(root);
+  std::filesystem::create_directories(root);
+  return RunDropd("sim --scenario static_room --size 160x120 --frames " + std::to_string(frames) +
+                      " --out " + Quote((root / "seq").string()),
+                  root);
 }
 
 }  // namespace dropd::testing

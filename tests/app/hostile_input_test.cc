@@ -5,6 +5,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -35,17 +36,15 @@ class HostileInputTest : public ::testing::Test {
  protected:
   // One tiny rendered sequence for the whole suite; tests copy it before changing anything.
   static void SetUpTestSuite() {
-    const fs::path root = fs::path(DROPD_BINARY_DIR) / "test_scratch" / "HostileInputSuite";
-    fs::remove_all(root);
-    fs::create_directories(root);
-    const auto r =
-        RunDropd("sim --scenario static_room --size 160x120 --frames " + std::to_string(kFrames) +
-                     " --out " + Quote((root / "seq").string()),
-                 root);
+    // One folder per process: ctest runs each test of the suite as its own process, in parallel.
+    const fs::path root = fs::path(DROPD_BINARY_DIR) / "test_scratch" /
+                          ("HostileInputSuite." + std::to_string(getpid()));
+    const auto r = testing::RenderTinySequence(root, kFrames);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     sequence_ = new fs::path(root / "seq");
   }
   static void TearDownTestSuite() {
+    if (sequence_ != nullptr) fs::remove_all(sequence_->parent_path());
     delete sequence_;
     sequence_ = nullptr;
   }

@@ -58,15 +58,19 @@ slam:
   // Timestamps come from the file names; the trajectory can be evaluated against the truth.
   const io::Trajectory truth = io::ReadTumTrajectory(sequence / "groundtruth.txt");
   EXPECT_NEAR(estimate.front().timestamp, truth.front().timestamp, 1e-6);
-  const auto eval = RunDropd("eval --gt " + Quote((sequence / "groundtruth.txt").string()) +
-                                 " --est " + Quote((out / "CameraTrajectory.txt").string()) +
-                                 " --align sim3 --json",
-                             dir);
+  const auto eval =
+      RunDropd("eval --gt " + Quote((sequence / "groundtruth.txt").string()) + " --est " +
+                   Quote((out / "CameraTrajectory.txt").string()) + " --align sim3 --json",
+               dir);
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   const auto ate = nlohmann::json::parse(eval.out);
   EXPECT_EQ(ate["pairs"].get<int>(), kFrames);
-  // Monocular FastDepth on 1 s of slow motion: a few centimetres at most after sim3 alignment.
-  EXPECT_LT(ate["ate_rmse"].get<double>(), 0.05);
+  // Monocular FastDepth on 1 s of slow motion: a few centimetres at most after sim3 alignment,
+  // a quarter of what a camera frozen at its first pose would score.
+  const double frozen = dropd::testing::FrozenCameraAte(sequence / "groundtruth.txt");
+  std::printf("image folder run: ATE sim3 %.1f mm, frozen camera %.1f mm\n",
+              1000 * ate["ate_rmse"].get<double>(), 1000 * frozen);
+  EXPECT_LT(ate["ate_rmse"].get<double>(), 0.25 * frozen);  // measured 3.5 vs 22.9 mm
 }
 
 }  // namespace

@@ -75,19 +75,17 @@ int CountLines(const fs::path& path) {
 class RunSignalTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const fs::path root = fs::path(DROPD_BINARY_DIR) / "test_scratch" / "RunSignalSuite";
-    fs::remove_all(root);
-    fs::create_directories(root);
-    const auto r =
-        RunDropd("sim --scenario static_room --size 160x120 --frames " + std::to_string(kFrames) +
-                     " --out " + Quote((root / "seq").string()),
-                 root);
+    // One folder per process: ctest runs each test of the suite as its own process, in parallel.
+    const fs::path root = fs::path(DROPD_BINARY_DIR) / "test_scratch" /
+                          ("RunSignalSuite." + std::to_string(getpid()));
+    const auto r = testing::RenderTinySequence(root, kFrames);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     // Flush the trajectory every few frames, so the test sees the run is under way.
     dropd::testing::WriteFile(root / "flush.yaml", "run: {flush_every_frames: 3}\n");
     root_ = new fs::path(root);
   }
   static void TearDownTestSuite() {
+    if (root_ != nullptr) fs::remove_all(*root_);
     delete root_;
     root_ = nullptr;
   }

@@ -20,7 +20,8 @@ constexpr double kNominal = 0.12;
 std::vector<DepthReliabilityEstimator::Sample> MakeSamples(int n, double noise, double left_bias,
                                                            unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> ux(0.0, kWidth - 1.0), uy(0.0, kHeight - 1.0), uz(1.0, 5.0);
+  std::uniform_real_distribution<double> ux(0.0, kWidth - 1.0), uy(0.0, kHeight - 1.0),
+      uz(1.0, 5.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::vector<DepthReliabilityEstimator::Sample> samples;
   for (int i = 0; i < n; ++i) {
@@ -89,7 +90,8 @@ TEST(DepthReliabilityEstimatorTest, CheckNamesTheKey) {
     options.Check();
     FAIL() << "accepted temporal_smoothing 1";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("slam.depth_reliability.temporal_smoothing"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("slam.depth_reliability.temporal_smoothing"),
+              std::string::npos);
   }
   options = {};
   options.max_factor = 0.5;

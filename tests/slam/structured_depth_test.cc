@@ -44,7 +44,8 @@ struct Outcome {
 
 double PathLength(const io::Trajectory& t) {
   double length = 0.0;
-  for (std::size_t i = 1; i < t.size(); ++i) length += t[i].T_world_cam.DistanceTo(t[i - 1].T_world_cam);
+  for (std::size_t i = 1; i < t.size(); ++i)
+    length += t[i].T_world_cam.DistanceTo(t[i - 1].T_world_cam);
   return length;
 }
 
@@ -82,10 +83,12 @@ TEST(StructuredDepthTest, DoubtingBackEndBeatsFixedPriorsOnShapeErrors) {
   const Outcome fixed = RunStructured("fixed");
   RecordProperty("doubt_ate_mm", std::to_string(1000 * doubt.ate_sim3));
   RecordProperty("fixed_ate_mm", std::to_string(1000 * fixed.ate_sim3));
-  std::printf("structured depth, %d frames, path %.2f m, sim3 ATE frames / keyframes: doubt %.1f / %.1f mm, "
-              "fixed %.1f / %.1f mm, frozen camera %.1f mm\n",
-              kFrames, doubt.path, 1000 * doubt.ate_sim3, 1000 * doubt.keyframe_ate_sim3, 1000 * fixed.ate_sim3,
-              1000 * fixed.keyframe_ate_sim3, 1000 * doubt.frozen_ate_sim3);
+  std::printf(
+      "structured depth, %d frames, path %.2f m, sim3 ATE frames / keyframes: doubt %.1f / %.1f "
+      "mm, "
+      "fixed %.1f / %.1f mm, frozen camera %.1f mm\n",
+      kFrames, doubt.path, 1000 * doubt.ate_sim3, 1000 * doubt.keyframe_ate_sim3,
+      1000 * fixed.ate_sim3, 1000 * fixed.keyframe_ate_sim3, 1000 * doubt.frozen_ate_sim3);
   EXPECT_EQ(doubt.lost, 0);
   // Measured (sequential, deterministic): doubt 18.7 mm, fixed 70.6 mm on a 2.31 m path; exact
   // depth gives 2.5-3.2 mm. The bound sits between with margin on both sides.

@@ -3,6 +3,7 @@
 set(EVAL_SOURCES
   ate.cc
   depth_metrics.cc
+  rgbd_odometry_baseline.cc
   rpe.cc
   svg_plot.cc
   trajectory_alignment.cc
@@ -13,4 +14,6 @@ dropd_add_layer(eval
     ${EVAL_SOURCES}
   DEPS
     dropd::core
-    dropd::io)
+    dropd::io
+    dropd::perception
+    opencv_rgbd)

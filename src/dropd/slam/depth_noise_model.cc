@@ -10,7 +10,8 @@ namespace dropd::slam {
 DepthWeighting ParseDepthWeighting(const std::string& name) {
   if (name == "relative") return DepthWeighting::kRelative;
   if (name == "orbslam3") return DepthWeighting::kOrbSlam3;
-  throw ConfigError("slam.depth_noise.weighting", "unknown value '" + name + "' (relative, orbslam3)");
+  throw ConfigError("slam.depth_noise.weighting",
+                    "unknown value '" + name + "' (relative, orbslam3)");
 }
 
 std::string DepthWeightingName(DepthWeighting weighting) {
@@ -20,7 +21,8 @@ std::string DepthWeightingName(DepthWeighting weighting) {
 DepthPriorLoss ParseDepthPriorLoss(const std::string& name) {
   if (name == "joint_huber") return DepthPriorLoss::kJointHuber;
   if (name == "split_cauchy") return DepthPriorLoss::kSplitCauchy;
-  throw ConfigError("slam.depth_noise.loss", "unknown value '" + name + "' (joint_huber, split_cauchy)");
+  throw ConfigError("slam.depth_noise.loss",
+                    "unknown value '" + name + "' (joint_huber, split_cauchy)");
 }
 
 std::string DepthPriorLossName(DepthPriorLoss loss) {
@@ -32,7 +34,8 @@ void DepthNoiseOptions::Check() const {
   if (!(sensor_quadratic >= 0.0)) throw ConfigError(p + "sensor_quadratic", "must be >= 0");
   if (!(sensor_min_sigma > 0.0)) throw ConfigError(p + "sensor_min_sigma", "must be positive");
   if (!(predicted_relative >= 0.0)) throw ConfigError(p + "predicted_relative", "must be >= 0");
-  if (!(predicted_min_sigma > 0.0)) throw ConfigError(p + "predicted_min_sigma", "must be positive");
+  if (!(predicted_min_sigma > 0.0))
+    throw ConfigError(p + "predicted_min_sigma", "must be positive");
   if (!(orbslam_bf > 0.0)) throw ConfigError(p + "orbslam_bf", "must be positive");
   if (!(orbslam_th_depth > 0.0)) throw ConfigError(p + "orbslam_th_depth", "must be positive");
   if (!(cauchy_scale > 0.0)) throw ConfigError(p + "cauchy_scale", "must be positive");
@@ -43,7 +46,8 @@ void DepthNoiseOptions::Check() const {
   if (!(sensor_correlation >= 0.0 && sensor_correlation <= 1.0)) {
     throw ConfigError(p + "sensor_correlation", "must be in [0, 1]");
   }
-  if (!(predicted_evidence_gain >= 0.0)) throw ConfigError(p + "predicted_evidence_gain", "must be >= 0");
+  if (!(predicted_evidence_gain >= 0.0))
+    throw ConfigError(p + "predicted_evidence_gain", "must be >= 0");
   if (!(sensor_evidence_gain >= 0.0)) throw ConfigError(p + "sensor_evidence_gain", "must be >= 0");
 }
 
@@ -52,7 +56,8 @@ double DepthNoiseModel::Sigma(double depth, bool is_sensor, double pixel_sigma) 
     // u_R = u - bf / d with the pixel sigma of u: sigma_d = sigma_u * d^2 / bf (first order).
     return pixel_sigma * depth * depth / options_.orbslam_bf;
   }
-  if (is_sensor) return std::max(options_.sensor_min_sigma, options_.sensor_quadratic * depth * depth);
+  if (is_sensor)
+    return std::max(options_.sensor_min_sigma, options_.sensor_quadratic * depth * depth);
   return std::max(options_.predicted_min_sigma, options_.predicted_relative * depth);
 }
 
@@ -67,7 +72,8 @@ double DepthNoiseModel::CorrelationWeight(int n, bool is_sensor) const {
   return 1.0 / (1.0 + (n - 1) * rho);
 }
 
-double DepthNoiseModel::EvidenceWeight(double sigma_prior, double sigma_triangulated, bool is_sensor) const {
+double DepthNoiseModel::EvidenceWeight(double sigma_prior, double sigma_triangulated,
+                                       bool is_sensor) const {
   const double gain = is_sensor ? options_.sensor_evidence_gain : options_.predicted_evidence_gain;
   if (gain <= 0.0 || !(sigma_triangulated > 0.0) || !std::isfinite(sigma_triangulated)) return 1.0;
   const double ratio = sigma_prior / sigma_triangulated;

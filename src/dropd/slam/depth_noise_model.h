@@ -70,10 +70,10 @@ struct DepthNoiseOptions {
   // Multi-view evidence: a point whose observing keyframes triangulate it with depth sigma
   // sigma_tri (from their widest parallax) has each prior's information scaled by
   // 1 / (1 + gain (sigma_d / sigma_tri)^2), so the network only decides depths the geometry cannot.
-  // A consistent shape error (a poster 30 % too near) otherwise holds the map in the network's shape:
-  // Cauchy kernels do not help there, as the map starts where the priors are. 0 = off. On the
-  // structured-depth test world (StructuredDepthTest) gain 0 / 1 / 3 / 10 / 30 gave keyframe ATE
-  // 59 / 16 / 12 / 5.5 / 4.3 mm, frame ATE 60 / 23 / 21 / 19 / 19 mm.
+  // A consistent shape error (a poster 30 % too near) otherwise holds the map in the network's
+  // shape: Cauchy kernels do not help there, as the map starts where the priors are. 0 = off. On
+  // the structured-depth test world (StructuredDepthTest) gain 0 / 1 / 3 / 10 / 30 gave keyframe
+  // ATE 59 / 16 / 12 / 5.5 / 4.3 mm, frame ATE 60 / 23 / 21 / 19 / 19 mm.
   double predicted_evidence_gain = 10.0;
   double sensor_evidence_gain = 0.0;
   // Tracking: a map point placed by one keyframe's network depth is uncertain along that

@@ -34,8 +34,8 @@ void DepthReliabilityOptions::Check() const {
   if (!(max_factor >= min_factor)) throw ConfigError(p + "max_factor", "must be >= min_factor");
 }
 
-DepthReliabilityEstimator::DepthReliabilityEstimator(const DepthReliabilityOptions& options, int width,
-                                                     int height, double nominal_relative)
+DepthReliabilityEstimator::DepthReliabilityEstimator(const DepthReliabilityOptions& options,
+                                                     int width, int height, double nominal_relative)
     : options_(options),
       width_(std::max(width, 1)),
       height_(std::max(height, 1)),
@@ -45,8 +45,10 @@ DepthReliabilityEstimator::DepthReliabilityEstimator(const DepthReliabilityOptio
 }
 
 int DepthReliabilityEstimator::RegionOf(const Vec2d& pixel) const {
-  const int col = std::clamp(static_cast<int>(pixel.x() * options_.grid_cols / width_), 0, options_.grid_cols - 1);
-  const int row = std::clamp(static_cast<int>(pixel.y() * options_.grid_rows / height_), 0, options_.grid_rows - 1);
+  const int col = std::clamp(static_cast<int>(pixel.x() * options_.grid_cols / width_), 0,
+                             options_.grid_cols - 1);
+  const int row = std::clamp(static_cast<int>(pixel.y() * options_.grid_rows / height_), 0,
+                             options_.grid_rows - 1);
   return row * options_.grid_cols + col;
 }
 
@@ -74,10 +76,13 @@ bool DepthReliabilityEstimator::Update(const std::vector<Sample>& samples) {
     const double n = static_cast<double>(by_region[g].size());
     const double region_spread = n > 0.0 ? RobustSpread(by_region[g]) : frame_spread;
     // Variance-weighted shrinkage toward the frame: n real samples against k pseudo-samples.
-    const double spread = n + k > 0.0 ? std::sqrt((n * region_spread * region_spread +
-                                                   k * frame_spread * frame_spread) / (n + k))
-                                      : frame_spread;
-    region_factors_[g] = Clamp(keep * region_factors_[g] + (1.0 - keep) * spread / nominal_relative_);
+    const double spread =
+        n + k > 0.0
+            ? std::sqrt((n * region_spread * region_spread + k * frame_spread * frame_spread) /
+                        (n + k))
+            : frame_spread;
+    region_factors_[g] =
+        Clamp(keep * region_factors_[g] + (1.0 - keep) * spread / nominal_relative_);
   }
   initialised_ = true;
   return true;

@@ -19,14 +19,14 @@
 namespace dropd::slam {
 
 struct DepthReliabilityOptions {
-  bool enabled = true;             // predicted depth only; sensor depth keeps the noise model
-  int grid_cols = 4;               // image regions with their own estimate
+  bool enabled = true;  // predicted depth only; sensor depth keeps the noise model
+  int grid_cols = 4;    // image regions with their own estimate
   int grid_rows = 3;
   int min_point_observations = 3;  // keyframes that must observe a map point before it is evidence
   int min_samples = 15;            // fewer samples in a frame: keep the previous estimate
   double region_prior_samples = 10.0;  // pseudo-samples pulling a region toward the frame estimate
-  double temporal_smoothing = 0.5;  // weight of the previous estimate in [0, 1)
-  double min_factor = 0.75;        // bounds of sigma_d / nominal sigma_d
+  double temporal_smoothing = 0.5;     // weight of the previous estimate in [0, 1)
+  double min_factor = 0.75;            // bounds of sigma_d / nominal sigma_d
   double max_factor = 4.0;
 
   void Check() const;  // ConfigError naming slam.depth_reliability.<key>

@@ -31,7 +31,8 @@ void Tracker::AssignDepthSigmas(Frame& frame) const {
     if (!depth_noise_.HasPrior(d)) continue;
     const int level = frame.features->levels[i];
     const double sigma = depth_noise_.Sigma(d, depth_is_sensor_, std::sqrt(pyramid_.sigma2[level]));
-    frame.depth_sigmas[i] = adaptive ? sigma * reliability_.Factor(frame.features->keypoints[i]) : sigma;
+    frame.depth_sigmas[i] =
+        adaptive ? sigma * reliability_.Factor(frame.features->keypoints[i]) : sigma;
   }
 }
 
@@ -49,7 +50,8 @@ double Tracker::PointPixelVariance(const MapPoint& mp, const Frame& frame) const
   double max_sin = 0.0;
   for (const auto& [kf, idx] : mp.observations()) {
     if (kf == ref || kf->IsBad()) continue;
-    max_sin = std::max(max_sin, dir.cross((mp.position() - kf->camera_center()).normalized()).norm());
+    max_sin =
+        std::max(max_sin, dir.cross((mp.position() - kf->camera_center()).normalized()).norm());
   }
   if (max_sin > 0.0) sigma = std::min(sigma, distance / (camera_.fx() * max_sin));
   const Vec3d p = frame.T_cam_world * mp.position();
@@ -88,7 +90,8 @@ bool Tracker::UpdateDepthReliability(const Frame& frame) {
 
 void Tracker::UpdateDepth(Frame& frame) {
   bool changed = UpdateDepthScale(frame);
-  if (options_.depth_reliability.enabled && !depth_is_sensor_) changed = UpdateDepthReliability(frame) || changed;
+  if (options_.depth_reliability.enabled && !depth_is_sensor_)
+    changed = UpdateDepthReliability(frame) || changed;
   if (!changed) return;
   AssignDepthSigmas(frame);
   // The pose was estimated with the previous factor and sigmas; refine it with the new ones.
