@@ -49,7 +49,7 @@ double PathLength(const io::Trajectory& t) {
   return length;
 }
 
-Outcome RunStructured(const std::string& preset) {
+Outcome RunStructured(const std::string& preset, bool point_uncertainty = false) {
   SyntheticWorldOptions world_options;
   world_options.depth_model = StructuredDepth;
   world_options.depth_noise_rel = 0.02;
@@ -59,6 +59,7 @@ Outcome RunStructured(const std::string& preset) {
   options.loop.enabled = false;
   options.relocalisation = false;
   ApplyDepthPriorPreset(preset, &options.depth_noise, &options.tracking.depth_reliability);
+  options.depth_noise.point_uncertainty_in_tracking = point_uncertainty;
   SlamSystem system(options, world.camera(), /*depth_is_sensor=*/false, nullptr);
   Outcome outcome;
   for (int i = 0; i < kFrames; ++i) {
@@ -96,6 +97,20 @@ TEST(StructuredDepthTest, DoubtingBackEndBeatsFixedPriorsOnShapeErrors) {
   EXPECT_LT(doubt.ate_sim3, bound);
   EXPECT_GT(fixed.ate_sim3, bound) << "the shape error no longer hurts fixed priors: test too easy";
   EXPECT_GT(doubt.frozen_ate_sim3, 5.0 * bound) << "a frozen camera must fail the bound";
+}
+
+// slam.depth_noise.point_uncertainty_in_tracking (off by default): weighting each match by its map
+// point's projected depth uncertainty makes the keyframes better and the frames between them worse
+// (measured 2.9 vs 5.5 mm keyframes, 47.8 vs 18.7 mm frames). Pinned here so a change in either
+// direction is noticed and the default revisited.
+TEST(StructuredDepthTest, PointUncertaintyInTrackingTradesFramesForKeyframes) {
+  const Outcome plain = RunStructured("doubt");
+  const Outcome weighted = RunStructured("doubt", /*point_uncertainty=*/true);
+  std::printf("point uncertainty in tracking: keyframes %.1f vs %.1f mm, frames %.1f vs %.1f mm\n",
+              1000 * weighted.keyframe_ate_sim3, 1000 * plain.keyframe_ate_sim3,
+              1000 * weighted.ate_sim3, 1000 * plain.ate_sim3);
+  EXPECT_LT(weighted.keyframe_ate_sim3, plain.keyframe_ate_sim3);
+  EXPECT_GT(weighted.ate_sim3, plain.ate_sim3);
 }
 
 }  // namespace
