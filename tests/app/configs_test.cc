@@ -62,15 +62,56 @@ depth_error:
   EXPECT_NE(c.depth_error_overrides, nullptr);
 }
 
+// The depth-prior preset applies first, the individual keys override it, and every key arrives.
+TEST(ConfigsTest, DepthPriorKeysReachTheBackEnd) {
+  const auto path = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "c.yaml", R"(
+slam:
+  depth_prior: orbslam3
+  depth_noise: {orbslam_bf: 45.0, orbslam_th_depth: 2.5, cauchy_scale: 2.0, chi2_1d: 5.0,
+                predicted_correlation: 0.5, predicted_evidence_gain: 3.0, sensor_evidence_gain: 1.0,
+                point_uncertainty_in_tracking: true}
+  depth_reliability: {enabled: true, grid_cols: 2, grid_rows: 2, min_point_observations: 2,
+                      min_samples: 10, region_prior_samples: 5, temporal_smoothing: 0.3,
+                      min_factor: 0.5, max_factor: 3.0}
+)");
+  const RunConfig c = LoadRunConfig(path.string());
+  const auto& n = c.slam.depth_noise;
+  EXPECT_EQ(n.weighting, slam::DepthWeighting::kOrbSlam3);  // from the preset
+  EXPECT_EQ(n.loss, slam::DepthPriorLoss::kJointHuber);     // from the preset
+  EXPECT_DOUBLE_EQ(n.orbslam_bf, 45.0);
+  EXPECT_DOUBLE_EQ(n.orbslam_th_depth, 2.5);
+  EXPECT_DOUBLE_EQ(n.cauchy_scale, 2.0);
+  EXPECT_DOUBLE_EQ(n.chi2_1d, 5.0);
+  EXPECT_DOUBLE_EQ(n.predicted_correlation, 0.5);  // overrides the preset's 0
+  EXPECT_DOUBLE_EQ(n.predicted_evidence_gain, 3.0);
+  EXPECT_DOUBLE_EQ(n.sensor_evidence_gain, 1.0);
+  EXPECT_TRUE(n.point_uncertainty_in_tracking);
+  const auto& r = c.slam.tracking.depth_reliability;
+  EXPECT_TRUE(r.enabled);  // overrides the preset's off
+  EXPECT_EQ(r.grid_cols, 2);
+  EXPECT_EQ(r.min_point_observations, 2);
+  EXPECT_DOUBLE_EQ(r.temporal_smoothing, 0.3);
+  EXPECT_DOUBLE_EQ(r.max_factor, 3.0);
+  const auto bad = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "bad.yaml",
+                                             "slam: {depth_prior: trusting}\n");
+  try {
+    LoadRunConfig(bad.string());
+    FAIL() << "accepted an unknown depth prior";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("slam.depth_prior"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ConfigsTest, BadPerceptionValuesNameTheKey) {
   const auto dir = dropd::testing::ScratchDir();
-  const auto mean = dropd::testing::WriteFile(dir / "mean.yaml",
-                                              "depth: {normalization: {mean: [0.5, 0.5]}}\n");
+  const auto mean =
+      dropd::testing::WriteFile(dir / "mean.yaml", "depth: {normalization: {mean: [0.5, 0.5]}}\n");
   try {
     LoadRunConfig(mean.string());
     ADD_FAILURE() << "two-channel mean accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("depth.normalization.mean"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("depth.normalization.mean"), std::string::npos)
+        << e.what();
   }
   const auto unknown =
       dropd::testing::WriteFile(dir / "unknown.yaml", "depth_error: {scale_cvv: 0.1}\n");

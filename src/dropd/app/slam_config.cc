@@ -108,6 +108,9 @@ void ReadDepthNoise(const YamlReader& y, slam::DepthNoiseOptions* n,
   y.Read(p + "chi2_1d", &n->chi2_1d);
   y.Read(p + "predicted_correlation", &n->predicted_correlation);
   y.Read(p + "sensor_correlation", &n->sensor_correlation);
+  y.Read(p + "predicted_evidence_gain", &n->predicted_evidence_gain);
+  y.Read(p + "sensor_evidence_gain", &n->sensor_evidence_gain);
+  y.Read(p + "point_uncertainty_in_tracking", &n->point_uncertainty_in_tracking);
   const std::string q = "slam.depth_reliability.";
   y.Read(q + "enabled", &r->enabled);
   y.Read(q + "grid_cols", &r->grid_cols);
