@@ -26,7 +26,7 @@ endforeach()
 # recall / precision on a sequence with ground truth.
 foreach(bench vocabulary_bench place_recognition_bench)
   add_executable(${bench} ${bench}.cc)
-  target_link_libraries(${bench} PRIVATE dropd::slam CLI11::CLI11 dropd_compile_options)
+  target_link_libraries(${bench} PRIVATE dropd::eval dropd::slam CLI11::CLI11 dropd_compile_options)
   set_target_properties(${bench} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endforeach()
 

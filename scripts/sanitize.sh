@@ -7,7 +7,8 @@
 #   scripts/sanitize.sh -L 'dropd_(core|io|slam|eval)_tests'
 #
 # libtorch is off (its prebuilt library is not instrumented and trips the leak checker), and so are
-# the benchmarks. SANITIZE_BUILD_DIR overrides build-asan; DROPD_BUILD_LOCK=<file> holds that
+# the benchmarks. Warnings are not errors here: g++ 12 reports maybe-uninitialized inside
+# std::regex / std::function at -O1 with instrumentation, which the normal build does not. SANITIZE_BUILD_DIR overrides build-asan; DROPD_BUILD_LOCK=<file> holds that
 # flock(1) lock during the build step only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +16,7 @@ cd "$(dirname "$0")/.."
 BUILD_DIR="${SANITIZE_BUILD_DIR:-build-asan}"
 configure=(cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo
            "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DDROPD_SANITIZE=ON -DDROPD_WITH_TORCH=OFF
-           -DDROPD_BUILD_BENCH=OFF)
+           -DDROPD_BUILD_BENCH=OFF -DDROPD_WERROR=OFF)
 command -v ninja >/dev/null && [ ! -f "$BUILD_DIR/CMakeCache.txt" ] && configure+=(-G Ninja)
 build=(cmake --build "$BUILD_DIR" --parallel "$(nproc)")
 if [ -n "${DROPD_BUILD_LOCK:-}" ]; then

@@ -10,6 +10,7 @@ dropd_add_test_suite(dropd_app_tests
     eval_command_test.cc
     hostile_input_test.cc
     image_folder_run_test.cc
+    photo_place_recognition_test.cc
     relocalisation_test.cc
     report_test.cc
     run_signal_test.cc

@@ -3,6 +3,7 @@
 set(EVAL_SOURCES
   ate.cc
   depth_metrics.cc
+  place_recognition_eval.cc
   rgbd_odometry_baseline.cc
   rpe.cc
   svg_plot.cc
@@ -16,4 +17,5 @@ dropd_add_layer(eval
     dropd::core
     dropd::io
     dropd::perception
+    dropd::slam
     opencv_rgbd)
