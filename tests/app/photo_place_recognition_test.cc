@@ -11,25 +11,15 @@
 #include "dropd/io/tum_trajectory_io.h"
 #include "dropd/sim/photo_decor.h"
 #include "dropd/slam/vocabulary_cache.h"
+#include "sim/photo_test_env.h"
 
 namespace dropd {
 namespace {
 
 namespace fs = std::filesystem;
 
-bool PhotosInstalled() {
-  for (const std::string& name : sim::PhotoDecorFiles(sim::RoomLayout{})) {
-    if (!fs::is_regular_file(fs::path(sim::kDefaultPhotoDir) / name)) return false;
-  }
-  return true;
-}
-
 TEST(PhotoPlaceRecognitionTest, RevisitsOfPhotoSceneAreFoundThroughTheVocabulary) {
-  if (!PhotosInstalled()) {
-    const std::string message = "photos of Debian package opencv-doc missing";
-    if (dropd::testing::InCi()) FAIL() << message;
-    GTEST_SKIP() << message;
-  }
+  DROPD_REQUIRE_PHOTOS();
   const fs::path dir = dropd::testing::ScratchDir();
   const fs::path sequence = dir / "photo_rotation";
   const auto sim = dropd::testing::RunDropd("sim --scenario photo_rotation --size 320x240 --out " +

@@ -17,6 +17,7 @@
 #include "dropd/perception/perception_factory.h"
 #include "dropd/sim/photo_decor.h"
 #include "dropd/sim/photo_scenarios.h"
+#include "sim/photo_test_env.h"
 
 namespace dropd {
 namespace {
@@ -26,13 +27,6 @@ using dropd::testing::Quote;
 using dropd::testing::ReadAll;
 
 constexpr int kFrames = 150;
-
-bool PhotosInstalled() {
-  for (const std::string& name : sim::PhotoDecorFiles(sim::RoomLayout{})) {
-    if (!fs::is_regular_file(fs::path(sim::kDefaultPhotoDir) / name)) return false;
-  }
-  return true;
-}
 
 double RunSim3Ate(const fs::path& sequence, const std::string& prior, const fs::path& dir) {
   const fs::path out = dir / prior;
@@ -54,11 +48,7 @@ double PathLength(const io::Trajectory& t) {
 }
 
 TEST(StructuredDepthRunTest, DoubtBeatsFixedPriorsAndOdometryWithFastDepthOnPhotoScene) {
-  if (!PhotosInstalled()) {
-    const std::string message = "photos of Debian package opencv-doc missing";
-    if (dropd::testing::InCi()) FAIL() << message;
-    GTEST_SKIP() << message;
-  }
+  DROPD_REQUIRE_PHOTOS();
   DROPD_REQUIRE_DATA(trajectory, sim::kPhotoDeskTrajectory);
   DROPD_REQUIRE_MODEL(model, "fastdepth/fastdepth.onnx");
   const fs::path dir = dropd::testing::ScratchDir();

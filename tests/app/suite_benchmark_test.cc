@@ -12,6 +12,7 @@
 #include "dropd/core/errors.h"
 #include "dropd/sim/photo_decor.h"
 #include "dropd/sim/photo_scenarios.h"
+#include "sim/photo_test_env.h"
 
 namespace dropd {
 namespace {
@@ -20,13 +21,6 @@ namespace fs = std::filesystem;
 using dropd::testing::Quote;
 using dropd::testing::ReadAll;
 using ::testing::HasSubstr;
-
-bool PhotosInstalled() {
-  for (const std::string& name : sim::PhotoDecorFiles(sim::RoomLayout{})) {
-    if (!fs::is_regular_file(fs::path(sim::kDefaultPhotoDir) / name)) return false;
-  }
-  return true;
-}
 
 TEST(SuiteBenchmarkTest, StructuredSuiteIsThePhotoScenarios) {
   const std::vector<std::string> names = app::SuiteScenarios("structured");
@@ -69,11 +63,7 @@ TEST(SuiteBenchmarkTest, TableHasOneRowPerSequence) {
 }
 
 TEST(SuiteBenchmarkTest, TinySuiteRunsAndCachesItsSequences) {
-  if (!PhotosInstalled()) {
-    const std::string message = "photos of Debian package opencv-doc missing";
-    if (dropd::testing::InCi()) FAIL() << message;
-    GTEST_SKIP() << message;
-  }
+  DROPD_REQUIRE_PHOTOS();
   DROPD_REQUIRE_DATA(trajectory, sim::kPhotoDeskTrajectory);
   const fs::path dir = dropd::testing::ScratchDir();
   const fs::path out = dir / "suite";
