@@ -27,8 +27,9 @@ else
   "${build[@]}"
 fi
 export DROPD_CACHE="${DROPD_CACHE:-$PWD/$BUILD_DIR/cache}"
-# Leaks in third-party libraries we do not build (OpenCV's thread pools, fontconfig) are not ours.
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}"
+# Leaks in third-party libraries we do not build (scripts/lsan.supp: OpenCV, libusb/libdc1394) are not ours.
+# Full malloc stacks, so that the suppressions below match frames of the third-party library.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:fast_unwind_on_malloc=0}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 cd "$BUILD_DIR"
