@@ -3,6 +3,7 @@
 #include "dropd/io/tum_trajectory_io.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -65,6 +66,14 @@ std::pair<double, double> ListTimeSpan(const std::filesystem::path& list) {
     any = true;
   }
   return {first, last};
+}
+
+std::filesystem::path ProcessScratchDir(const std::string& suite) {
+  const auto dir = std::filesystem::path(DROPD_BINARY_DIR) / "test_scratch" /
+                   (suite + "." + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 CliResult RenderTinySequence(const std::filesystem::path& root, int frames) {

@@ -20,6 +20,10 @@ std::string ReadAll(const std::filesystem::path& path);
 // files of `dir`, which are removed again.
 CliResult RunDropd(const std::string& args, const std::filesystem::path& dir);
 
+// DROPD_BINARY_DIR/test_scratch/<suite>.<pid>, created empty: a fixture folder shared by the tests
+// of one suite within a process (ctest runs each test as its own process, in parallel).
+std::filesystem::path ProcessScratchDir(const std::string& suite);
+
 // Renders a tiny static_room sequence (160x120, `frames` frames) into `root`/seq with `dropd sim`;
 // `root` is emptied first.
 CliResult RenderTinySequence(const std::filesystem::path& root, int frames);

@@ -5,7 +5,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -36,9 +35,7 @@ class HostileInputTest : public ::testing::Test {
  protected:
   // One tiny rendered sequence for the whole suite; tests copy it before changing anything.
   static void SetUpTestSuite() {
-    // One folder per process: ctest runs each test of the suite as its own process, in parallel.
-    const fs::path root = fs::path(DROPD_BINARY_DIR) / "test_scratch" /
-                          ("HostileInputSuite." + std::to_string(getpid()));
+    const fs::path root = testing::ProcessScratchDir("HostileInputSuite");
     const auto r = testing::RenderTinySequence(root, kFrames);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     sequence_ = new fs::path(root / "seq");

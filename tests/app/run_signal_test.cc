@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -75,9 +74,7 @@ int CountLines(const fs::path& path) {
 class RunSignalTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    // One folder per process: ctest runs each test of the suite as its own process, in parallel.
-    const fs::path root = fs::path(DROPD_BINARY_DIR) / "test_scratch" /
-                          ("RunSignalSuite." + std::to_string(getpid()));
+    const fs::path root = testing::ProcessScratchDir("RunSignalSuite");
     const auto r = testing::RenderTinySequence(root, kFrames);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     // Flush the trajectory every few frames, so the test sees the run is under way.

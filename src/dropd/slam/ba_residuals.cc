@@ -72,17 +72,34 @@ void Reproject(double const* const* parameters, const Vec2d& pixel, double sqrt_
   const Mat3d R = q.toRotationMatrix();
   *R_out = R;
   Mat23d J_proj;
-  J_proj << fx * inv_z, 0.0, -fx * p.x() * inv_z * inv_z, 0.0, fy * inv_z, -fy * p.y() * inv_z * inv_z;
+  J_proj << fx * inv_z, 0.0, -fx * p.x() * inv_z * inv_z, 0.0, fy * inv_z,
+      -fy * p.y() * inv_z * inv_z;
   J_proj *= sqrt_info;
   if (jacobians[0] != nullptr) {
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> J(jacobians[0], stride, 7);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> J(jacobians[0], stride,
+                                                                            7);
     J.block<2, 3>(0, 0) = J_proj;
     J.block<2, 3>(0, 3) = -J_proj * so3::Hat(p);
     J.block<2, 1>(0, 6).setZero();
   }
   if (jacobians[1] != nullptr) {
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> J(jacobians[1], stride, 3);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> J(jacobians[1], stride,
+                                                                            3);
     J.topRows<2>() = J_proj * R;
+  }
+}
+
+// The depth row shared by the joint and the split depth costs: d(p.z)/d(delta) for
+// p <- Exp(delta) p is [0 0 1 | p.y -p.x 0], d(p.z)/dX is the third row of R. Either output may be
+// null (its block is constant); the pose row has the 7 ambient columns, the last one zero.
+void DepthRowJacobians(const Vec3d& p, const Mat3d& R, double inv_sigma, double* pose_row,
+                       double* point_row) {
+  if (pose_row != nullptr) {
+    const double row[7] = {0.0, 0.0, inv_sigma, inv_sigma * p.y(), -inv_sigma * p.x(), 0.0, 0.0};
+    std::copy(row, row + 7, pose_row);
+  }
+  if (point_row != nullptr) {
+    for (int k = 0; k < 3; ++k) point_row[k] = inv_sigma * R(2, k);
   }
 }
 
@@ -102,20 +119,9 @@ bool ReprojectionDepthCost::Evaluate(double const* const* parameters, double* re
   Mat3d R;
   Reproject(parameters, pixel_, sqrt_info_, fx_, fy_, cx_, cy_, 3, residuals, jacobians, &p, &R);
   residuals[2] = (p.z() - depth_) * inv_sigma_depth_;
-  if (jacobians == nullptr) return true;
-  if (jacobians[0] != nullptr) {
-    // d p.z / d delta for p <- Exp(delta) p: [0 0 1 | p.y -p.x 0].
-    double* row = jacobians[0] + 2 * 7;
-    row[0] = 0.0;
-    row[1] = 0.0;
-    row[2] = inv_sigma_depth_;
-    row[3] = inv_sigma_depth_ * p.y();
-    row[4] = -inv_sigma_depth_ * p.x();
-    row[5] = 0.0;
-    row[6] = 0.0;
-  }
-  if (jacobians[1] != nullptr) {
-    for (int k = 0; k < 3; ++k) jacobians[1][2 * 3 + k] = inv_sigma_depth_ * R(2, k);
+  if (jacobians != nullptr) {
+    DepthRowJacobians(p, R, inv_sigma_depth_, jacobians[0] ? jacobians[0] + 2 * 7 : nullptr,
+                      jacobians[1] ? jacobians[1] + 2 * 3 : nullptr);
   }
   return true;
 }
@@ -127,16 +133,8 @@ bool DepthPriorCost::Evaluate(double const* const* parameters, double* residuals
   const Eigen::Map<const Vec3d> X(parameters[1]);
   const Vec3d p = q * X + Eigen::Map<const Vec3d>(pose + 4);
   residuals[0] = (p.z() - depth_) * inv_sigma_depth_;
-  if (jacobians == nullptr) return true;
-  if (jacobians[0] != nullptr) {
-    // As in ReprojectionDepthCost's depth row.
-    const double row[7] = {0.0, 0.0, inv_sigma_depth_, inv_sigma_depth_ * p.y(),
-                           -inv_sigma_depth_ * p.x(), 0.0, 0.0};
-    std::copy(row, row + 7, jacobians[0]);
-  }
-  if (jacobians[1] != nullptr) {
-    const Mat3d R = q.toRotationMatrix();
-    for (int k = 0; k < 3; ++k) jacobians[1][k] = inv_sigma_depth_ * R(2, k);
+  if (jacobians != nullptr) {
+    DepthRowJacobians(p, q.toRotationMatrix(), inv_sigma_depth_, jacobians[0], jacobians[1]);
   }
   return true;
 }
