@@ -21,8 +21,10 @@ option(DROPD_FUZZ "Build everything for libFuzzer (clang only; scripts/fuzz.sh)"
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DropdOptions)
 include(DropdDependencies)
+include(DropdPython)
 
 add_subdirectory(src/dropd)
+include(DropdInstall)
 if(DROPD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

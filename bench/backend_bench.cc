@@ -114,7 +114,7 @@ void PrintReport(const Args& args, dropd::app::Pipeline& pipeline,
 }
 
 int Run(const Args& args) {
-  dropd::app::RunConfig config = dropd::app::ResolveRunConfig(args.run);
+  dropd::RunConfig config = dropd::app::ResolveRunConfig(args.run);
   config.slam.threaded = !args.run.sequential;
   dropd::app::Pipeline pipeline(config);
   const dropd::Stopwatch frontend_watch;

@@ -32,25 +32,9 @@ fi
 BUILD_DIR="${FUZZ_BUILD_DIR:-build-fuzz}"
 start=$(date +%s)
 
-# Tests, benchmarks and libtorch are not needed to fuzz and would double the build. -O1 with line
-# tables keeps stack traces readable; NDEBUG stays off so DROPD_ASSERT checks too. Warnings are
-# not errors: clang warns about things g++ (the compiler the project's -Werror is tuned for) does not.
-configure=(cmake -S . -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++-14
-           -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only"
-           -DDROPD_FUZZ=ON -DDROPD_BUILD_FUZZ_REPLAY=OFF -DDROPD_BUILD_TESTS=OFF
-           -DDROPD_BUILD_BENCH=OFF -DDROPD_WITH_TORCH=OFF -DDROPD_WERROR=OFF)
-if command -v ninja >/dev/null && [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
-  configure+=(-G Ninja)
-fi
-build=(cmake --build "$BUILD_DIR" --target dropd_fuzzers --parallel "$(nproc)")
-lock=()
-if [ -n "${DROPD_BUILD_LOCK:-}" ]; then lock=(flock "$DROPD_BUILD_LOCK"); fi
-mkdir -p "$BUILD_DIR"
-if ! "${lock[@]}" "${configure[@]}" >"$BUILD_DIR/configure.log" 2>&1; then
-  cat "$BUILD_DIR/configure.log" >&2
-  exit 1
-fi
-"${lock[@]}" "${build[@]}"
+# The instrumented build is the one scripts/sanitize.sh runs the tests in (a second call builds
+# nothing new); only the fuzz targets and what they need are built here.
+./scripts/clang_asan_build.sh dropd_fuzzers
 built=$(date +%s)
 echo "fuzz.sh: build took $((built - start)) s"
 

@@ -12,7 +12,8 @@ PACKAGES=(
   clang-14 libclang-rt-14-dev
   libtorch-dev libopenblas0-pthread
   python3 python3-torch python3-onnx python3-numpy
-  chromium
+  python3-dev pybind11-dev python3-pytest
+  chromium libcpp-httplib-dev libjs-three
 )
 
 missing=()

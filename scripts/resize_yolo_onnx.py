@@ -12,6 +12,11 @@ With --layout ultralytics it also wraps the graph into the layout of a standard 
 input "images" [1,3,H,W], "output0" [1,116,N] with boxes in network pixels, "output1"
 [1,32,H/4,W/4] (used by the tests to exercise that decoding path).
 
+--metadata KEY=VALUE (repeatable) sets ONNX metadata_props as an Ultralytics export writes them
+("description", "task", ...). With --layout ultralytics it gives the tests a stand-in for a YOLO11-seg
+export: YOLO11-seg has exactly the YOLOv8-seg head layout (output0 [1,116,N], output1 [1,32,H/4,W/4]),
+so only the metadata names the generation; the weights stay YOLOv8n's.
+
 Run with Debian's Python (python3-onnx, numpy):
   /usr/bin/python3 scripts/resize_yolo_onnx.py --input $DROPD_MODELS/yolov8n-seg/yolov8n-seg.onnx \
       --size 320                 # -> ~/.cache/dropd/models/yolov8n-seg-320x320.onnx
@@ -160,7 +165,15 @@ def main():
     parser.add_argument("--height", type=int)
     parser.add_argument("--layout", choices=["keep", "ultralytics"], default="keep")
     parser.add_argument("--output", type=Path, help="default: ~/.cache/dropd/models/<name>.onnx")
+    parser.add_argument("--metadata", action="append", default=[], metavar="KEY=VALUE",
+                        help="ONNX metadata_props entry, e.g. task=segment (repeatable)")
     args = parser.parse_args()
+    metadata = {}
+    for entry in args.metadata:
+        key, sep, value = entry.partition("=")
+        if not sep or not key:
+            sys.exit(f"--metadata expects KEY=VALUE, got {entry!r}")
+        metadata[key] = value
 
     model = onnx.load(str(args.input))
     old_w, old_h = input_size(model)
@@ -178,6 +191,8 @@ def main():
         resize(model, width, height)
     if args.layout == "ultralytics":
         to_ultralytics_layout(model)
+    if metadata:
+        onnx.helper.set_model_props(model, metadata)
     onnx.checker.check_model(model)
     inferred = onnx.shape_inference.infer_shapes(model, strict_mode=True)
     shapes = [[d.dim_value for d in o.type.tensor_type.shape.dim] for o in inferred.graph.output]

@@ -18,8 +18,14 @@ target_link_libraries(dropd_test_common PUBLIC dropd::core GTest::gtest PRIVATE 
 target_compile_definitions(dropd_test_common PUBLIC
   DROPD_BINARY_DIR="${PROJECT_BINARY_DIR}" DROPD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-foreach(layer core io perception frontend slam eval sim app)
+foreach(layer core io perception frontend slam eval sim system viewer app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+# Consumers of the installed package and of the Python module.
+add_subdirectory(install)
+if(DROPD_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -7,9 +7,11 @@ dropd_add_test_suite(dropd_app_tests
     bench_command_test.cc
     configs_test.cc
     dropd_cli.cc
+    dynamic_masks_run_test.cc
     eval_command_test.cc
     hostile_input_test.cc
     image_folder_run_test.cc
+    paper_configs_test.cc
     photo_place_recognition_test.cc
     relocalisation_test.cc
     report_test.cc

@@ -69,7 +69,8 @@ TEST(AblationPlanTest, AllGroupsOnARealSequenceWithModels) {
   EXPECT_EQ(RowNamed(plan, "masks=none").paper, "0.2700 (w/o YOLOv11 masks)");
   EXPECT_EQ(RowNamed(plan, "fastdepth, d_max 7.5 m").paper, "0.0137 (DAv2, 7.5 m)");
   EXPECT_EQ(RowNamed(plan, "sensor, original range").paper, "0.0129 (sensor, Original)");
-  EXPECT_EQ(RowNamed(plan, "2000 features").paper, "0.102 (DAv2, mean of 8 fr1 seqs)");
+  EXPECT_EQ(RowNamed(plan, "2000 features").paper,
+            "0.102 (DAv2, mean of 8 fr1 per-sequence medians)");
 }
 
 TEST(AblationPlanTest, SettingsBecomeRunFlagsAndOverrides) {

@@ -110,6 +110,9 @@ TEST(TumBenchmarkTest, PlanAndTablesFromGivenResults) {
               HasSubstr("| synth (extra) | depth=sensor keypoints=orb masks=none | - | 0/2 | X |"));
   EXPECT_THAT(md,
               HasSubstr("| fr1_xyz | depth=sensor keypoints=orb masks=none | 37 | 2/2 | 0.0124 |"));
+  // Our FPS with the paper's beside it, and what the paper's was measured on.
+  EXPECT_THAT(md, HasSubstr("| 9.0 | 22 |"));
+  EXPECT_THAT(md, HasSubstr("22 FPS on fr3/walking_xyz, RTX 4090 GPU + i9-13900K"));
   EXPECT_THAT(md,
               HasSubstr("- fr1_desk (rgbd_dataset_freiburg1_desk): not found under /d, skipped"));
   EXPECT_THAT(md,
@@ -127,9 +130,59 @@ TEST(PaperResultsTest, TablesHoldThePaperNumbers) {
   EXPECT_EQ(app::PaperRuntimeAblation().Cell("w/o YOLOv11 masks", "ATE (m)"), "0.2700");
   EXPECT_EQ(app::PaperFeatureBudget().Cell("Average", "UniDepthV2 3000"), "0.076");
   EXPECT_EQ(app::PaperStaticTable().Cell("nobody", "xyz"), "");
-  for (const auto* table :
-       {&app::PaperStaticTable(), &app::PaperDynamicTable(), &app::PaperDepthAblation(),
-        &app::PaperRuntimeAblation(), &app::PaperFeatureBudget()}) {
+  // Temporal consistency (tab:slam_performance_full): per-frame RMSE 3.477 (Metric3DV2) to 4.938 m
+  // (DepthPro); DAv2 has the lowest Scale CV and the best ATE.
+  const app::PaperTable& tc = app::PaperTemporalConsistency();
+  EXPECT_EQ(tc.Cell("Metric3DV2", "RMSE (m)"), "3.477");
+  EXPECT_EQ(tc.Cell("DepthPro", "RMSE (m)"), "4.938");
+  EXPECT_EQ(tc.Cell("DepthAnythingV2", "Scale CV"), "0.0493");
+  EXPECT_EQ(tc.Cell("VideoDepthAnything", "MAE CV"), "0.513");
+  EXPECT_EQ(tc.Cell("UniDepthV2", "AbsRel CV"), "0.662");
+  EXPECT_EQ(tc.Cell("DepthAnythingV2", "ATE (m)"), "0.0142");
+  EXPECT_EQ(tc.rows.size(), 5u);
+  EXPECT_EQ(app::PaperFullSystemFps(), "22");
+  // The "Ours" rows behind the quoted means: RGB-D 1.8 cm, UniDepthV2 2.27 cm, DAv2 2.4 cm on fr3
+  // walking. Recomputed from the cells, so a mistyped cell shows here.
+  const auto mean = [](const app::PaperTable& t, const std::string& row, std::size_t n) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) sum += std::stod(t.Cell(row, t.columns[i]));
+    return sum / static_cast<double>(n);
+  };
+  const app::PaperTable& dyn = app::PaperDynamicTable();
+  EXPECT_NEAR(mean(dyn, app::kPaperOursRgbd, 3), 0.0183, 0.00005);
+  EXPECT_NEAR(mean(dyn, app::kPaperOursUniDepthDynamic, 3), 0.0227, 0.00005);
+  EXPECT_NEAR(mean(dyn, app::kPaperOursDav2Dynamic, 3), 0.0240, 0.00005);
+  // The static Avg. column is the mean of the nine cells to within the paper's rounding (UniDepthV2
+  // 0.0748 -> printed 0.074, DAv2 0.0843 -> 0.083).
+  const app::PaperTable& st = app::PaperStaticTable();
+  for (const char* row :
+       {app::kPaperOursRgbd, app::kPaperOursDav2Static, app::kPaperOursUniDepthStatic}) {
+    EXPECT_NEAR(mean(st, row, 9), std::stod(st.Cell(row, "Avg.")), 0.0015) << row;
+  }
+  // The feature-budget Average is the mean of the eight per-sequence medians above it, except in
+  // the UniDepthV2 2000 column, where the paper prints 0.088 but its eight cells average 0.0826
+  // (kept as printed). That column is the static table's UniDepthV2 row, sequence by sequence.
+  const app::PaperTable& fb = app::PaperFeatureBudget();
+  for (const std::string& column : fb.columns) {
+    double sum = 0.0;
+    for (std::size_t r = 0; r + 1 < fb.rows.size(); ++r) {
+      sum += std::stod(fb.Cell(fb.rows[r].method, column));
+    }
+    if (column == "UniDepthV2 2000") {
+      EXPECT_NEAR(sum / 8.0, 0.0826, 0.0001);
+      EXPECT_EQ(fb.Cell("Average", column), "0.088");
+      for (std::size_t r = 0; r + 1 < fb.rows.size(); ++r) {
+        EXPECT_EQ(fb.Cell(fb.rows[r].method, column),
+                  st.Cell(app::kPaperOursUniDepthStatic, fb.rows[r].method))
+            << fb.rows[r].method;
+      }
+    } else {
+      EXPECT_NEAR(sum / 8.0, std::stod(fb.Cell("Average", column)), 0.0015) << column;
+    }
+  }
+  for (const auto* table : {&app::PaperStaticTable(), &app::PaperDynamicTable(),
+                            &app::PaperDepthAblation(), &app::PaperRuntimeAblation(),
+                            &app::PaperFeatureBudget(), &app::PaperTemporalConsistency()}) {
     for (const auto& row : table->rows)
       EXPECT_EQ(row.cells.size(), table->columns.size()) << row.method;
   }
@@ -181,7 +234,7 @@ TEST(BenchCommandTest, TumBenchOnClipAndSyntheticSequence) {
       "bench tum: fr1/xyz clip %.1f mm (frozen %.1f mm), synth_room %.1f mm (frozen %.1f mm)\n",
       1000 * xyz_ate, 1000 * xyz_frozen, 1000 * room_ate, 1000 * room_frozen);
   EXPECT_GT(xyz_ate, 0.0);
-  EXPECT_LT(xyz_ate, 0.1 * xyz_frozen);     // measured 5.6 vs 120 mm
+  EXPECT_LT(xyz_ate, 0.1 * xyz_frozen);  // measured 5.6 vs 120 mm
 
   EXPECT_LT(room_ate, 0.25 * room_frozen);  // measured 1.2 vs 16.4 mm
 }

@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "common/test_env.h"
-#include "dropd/app/run_config.h"
+#include "dropd/system/run_config.h"
 #include "dropd/core/errors.h"
 
 namespace dropd::app {
@@ -120,6 +120,16 @@ TEST(ConfigsTest, BadPerceptionValuesNameTheKey) {
     ADD_FAILURE() << "misspelt depth_error key accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("depth_error.scale_cvv"), std::string::npos) << e.what();
+  }
+  // Masking options are checked when the file is read, not first when the filter is built.
+  const auto classes =
+      dropd::testing::WriteFile(dir / "classes.yaml", "masking: {dynamic_classes: [persn]}\n");
+  try {
+    LoadRunConfig(classes.string());
+    ADD_FAILURE() << "unknown dynamic class accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("masking.dynamic_classes"), std::string::npos)
+        << e.what();
   }
 }
 

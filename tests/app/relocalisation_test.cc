@@ -120,8 +120,15 @@ class RelocalisationTest : public ::testing::Test {
     // good frame is often matched against the last reference keyframe before relocalisation runs).
     EXPECT_GE(m["relocalisation"]["attempts"].get<int>(), 1);
     EXPECT_EQ(m["frames_outside_main_map"].get<int>(), 0) << "recovered into a new map";
-    // Relocalised into the right place: the whole trajectory stays metrically accurate.
-    EXPECT_LT(m["ate_se3"]["rmse"].get<double>(), 0.02);
+    // Relocalised into the right place: the whole trajectory stays metrically accurate, far
+    // below what a camera frozen at its first pose scores (an estimate that stops at the
+    // dropout and never relocalises lands in between).
+    const double ate = m["ate_se3"]["rmse"].get<double>();
+    const double frozen = dropd::testing::FrozenCameraAte(sequence / "groundtruth.txt");
+    std::printf("relocalisation (%s): ATE se3 %.1f mm, frozen camera %.1f mm\n", mode.c_str(),
+                1000 * ate, 1000 * frozen);
+    EXPECT_LT(ate, 0.02);
+    EXPECT_LT(ate, 0.2 * frozen);
   }
 
   std::filesystem::path dir_;

@@ -135,7 +135,7 @@ class ReportRunTest : public ::testing::Test {
     sim::Scenario scenario = sim::MakeScenario(scenario_options);
     sim::GenerateSequence(&scenario, *dir_ / "sequence", false);
 
-    app::RunConfig config = app::LoadRunConfig("");
+    RunConfig config = LoadRunConfig("");
     config.dataset = (*dir_ / "sequence").string();
     config.depth.model = "simulated:dav2";
     config.segmentation.model = "gt";

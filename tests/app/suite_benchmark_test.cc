@@ -54,7 +54,8 @@ TEST(SuiteBenchmarkTest, TableHasOneRowPerSequence) {
   results.stats = {{ok}, {failed}};
   app::SuiteOptions o;
   const std::string md = app::FormatSuiteMarkdown(scan, o, results);
-  EXPECT_THAT(md, HasSubstr("| photo_room | 240 | 0.0123 | 0.0101 | 0.980 | 25.0 |"));
+  EXPECT_THAT(md, HasSubstr("| photo_room | 240 | 0.0123 | 0.0101 | 0.980 | 25.0 | 22 |"));
+  EXPECT_THAT(md, HasSubstr("\"Paper FPS\" is the paper's full system (22 FPS"));
   EXPECT_THAT(md, HasSubstr("| photo_desk |"));
   EXPECT_THAT(md, HasSubstr("photo_desk: exit 3: tracking lost"));
   const nlohmann::json j = app::SuiteResultsToJson(scan, o, results);
@@ -80,8 +81,16 @@ TEST(SuiteBenchmarkTest, TinySuiteRunsAndCachesItsSequences) {
   const auto json = nlohmann::json::parse(ReadAll(out / "results.json"));
   ASSERT_EQ(json["sequences"].size(), 6u);
   // Exact depth on 20 frames of a slow hand-held motion: the room view tracks to centimetres.
+  // Bounded by what a camera frozen at its first pose would score over the same 20 frames.
   ASSERT_TRUE(json["sequences"][0]["median_ate_se3"].is_number());
-  EXPECT_LT(json["sequences"][0]["median_ate_se3"].get<double>(), 0.05);
+  const double room_ate = json["sequences"][0]["median_ate_se3"].get<double>();
+  const fs::path room = out / "sequences" / "photo_room";
+  const auto [begin, end] = dropd::testing::ListTimeSpan(room / "rgb.txt");
+  const double frozen = dropd::testing::FrozenCameraAte(room / "groundtruth.txt", begin, end);
+  std::printf("suite photo_room, 20 frames: ATE se3 %.1f mm, frozen camera %.1f mm\n",
+              1000 * room_ate, 1000 * frozen);
+  EXPECT_LT(room_ate, 0.05);
+  EXPECT_LT(room_ate, 0.25 * frozen);
   // A second call renders nothing and reruns nothing.
   const auto second = dropd::testing::RunDropd(args, dir);
   ASSERT_EQ(second.exit_code, 0) << second.err;

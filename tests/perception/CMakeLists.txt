@@ -9,6 +9,7 @@ dropd_add_test_suite(dropd_perception_tests
     keynet_model_test.cc
     keynet_pickle_reader_test.cc
     keypoint_detector_test.cc
+    keypoint_paper_settings_test.cc
     keypoint_selection_test.cc
     keypoint_test_data.cc
     network_depth_estimator_test.cc
@@ -20,6 +21,7 @@ dropd_add_test_suite(dropd_perception_tests
     sensor_depth_estimator_test.cc
     torchscript_depth_test.cc
     yolo_input_size_test.cc
+    yolo_model_family_test.cc
     yolo_segmenter_test.cc
     perception_test_util.cc
   LIBS

@@ -11,6 +11,7 @@
 #include <cstdlib>
 
 #include "common/test_env.h"
+#include "dropd/core/errors.h"
 #include "dropd/core/resource_paths.h"
 #include "dropd/perception/coco_classes.h"
 #include "dropd/perception/non_max_suppression.h"
@@ -125,6 +126,47 @@ TEST(YoloInputSizeTest, UltralyticsLayoutDecodesLikeTheNhwcModel) {
     const double diff = cv::norm(got[i].mask, expected[i].mask, cv::NORM_L1) / 255.0;
     EXPECT_LT(diff, 0.01 * cv::countNonZero(expected[i].mask) + 10);
   }
+}
+
+// A stand-in for a YOLO11-seg export: YOLO11-seg's head has the YOLOv8-seg layout, so the shipped
+// YOLOv8n weights in the Ultralytics layout with the metadata an Ultralytics YOLO11 export writes
+// are what DropD sees of a YOLO11 file (no YOLO11 weights are available here). It must load, be
+// named YOLO11n-seg, and decode exactly as the Ultralytics-layout YOLOv8 copy; the same file
+// marked as a detection export is refused.
+TEST(YoloInputSizeTest, Yolo11SegExportIsAcceptedAndNamed) {
+  DROPD_REQUIRE_MODEL(model, kYoloSegModel);
+  DROPD_REQUIRE_SAMPLE(image_path, "messi5.jpg");
+  const auto dir = ScratchDir();
+  const auto yolo11 =
+      ResizedCopy(model,
+                  "--layout ultralytics --metadata task=segment --metadata "
+                  "'description=Ultralytics YOLO11n-seg model trained on coco.yaml'",
+                  dir / "yolo11-standin.onnx");
+  DROPD_REQUIRE_COPY(yolo11);
+  YoloSegmenter::Options options;
+  options.model_path = yolo11.string();
+  YoloSegmenter segmenter(options);
+  EXPECT_EQ(segmenter.family().name, "YOLO11n-seg");
+  EXPECT_EQ(segmenter.family().source, "metadata");
+  EXPECT_EQ(segmenter.layout().num_anchors, 8400);
+  EXPECT_EQ(segmenter.layout().num_mask_coeffs, 32);
+  const auto got = segmenter.Segment(FrameFromImage(cv::imread(image_path.string())));
+  const auto expected = SegmentMessi(model, image_path);
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].class_id, expected[i].class_id);
+    EXPECT_NEAR(got[i].score, expected[i].score, 1e-4);
+  }
+  YoloSegmenter::Options shipped_options;
+  shipped_options.model_path = model.string();
+  YoloSegmenter shipped(shipped_options);
+  EXPECT_EQ(shipped.family().name, "YOLOv8n-seg");  // from the shipped file's name
+
+  const auto detect =
+      ResizedCopy(model, "--layout ultralytics --metadata task=detect", dir / "yolo11-detect.onnx");
+  DROPD_REQUIRE_COPY(detect);
+  options.model_path = detect.string();
+  EXPECT_THROW(YoloSegmenter{options}, ModelError);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@ dropd_add_test_suite(dropd_sim_tests
     features_test.cc
     ground_truth_test.cc
     motion_test.cc
+    mover_scenarios_test.cc
     people_test.cc
     perception_adapters_test.cc
     photo_test.cc

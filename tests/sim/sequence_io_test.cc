@@ -179,7 +179,8 @@ TEST(SequenceIoTest, ScenarioOptionsAreChecked) {
   o.name = "static_room";
   o.width = 4;
   EXPECT_THROW(MakeScenario(o), ConfigError);
-  EXPECT_EQ(ScenarioNames().size(), 13u);  // 7 procedural, 6 photo_* (photo_scenarios.h)
+  // 7 procedural, 6 photo_* (photo_scenarios.h), 4 with movers or still people (mover_scenarios.h).
+  EXPECT_EQ(ScenarioNames().size(), 17u);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@ dropd_add_test_suite(dropd_slam_tests
     loop_closer_test.cc
     map_serializer_test.cc
     map_test.cc
+    motion_consistency_check_test.cc
     multi_map_test.cc
     pose_optimizer_test.cc
     slam_system_test.cc

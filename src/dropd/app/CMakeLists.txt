@@ -17,7 +17,6 @@ dropd_add_layer(app
     interrupt_handler.cc
     output_folder.cc
     paper_results.cc
-    perception_config.cc
     pipeline.cc
     progress_bar.cc
     report_command.cc
@@ -26,18 +25,19 @@ dropd_add_layer(app
     report_svg.cc
     report_writer.cc
     run_command.cc
-    run_config.cc
     run_job.cc
     run_options.cc
     run_outputs.cc
     run_session.cc
     sim_command.cc
-    slam_config.cc
     suite_benchmark.cc
     suite_command.cc
     tum_benchmark.cc
+    viewer_flags.cc
     vocab_command.cc
   DEPS
+    dropd::viewer
+    dropd::system
     dropd::eval
     dropd::sim
     dropd::slam

@@ -164,7 +164,7 @@ class Planner {
       const std::string paper =
           PaperFeatureBudget().Cell("Average", "DepthAnythingV2 " + std::to_string(budget));
       Row("features", std::to_string(budget) + " features", s,
-          paper + " (DAv2, mean of 8 fr1 seqs)");
+          paper + " (DAv2, mean of 8 fr1 per-sequence medians)");
     }
   }
 
@@ -334,7 +334,8 @@ std::string FormatAblationMarkdown(const AblationPlan& plan, const std::vector<R
       "## Ablations on " + dataset + "\n\nMedian ATE RMSE (m) over " + std::to_string(runs) +
       " run(s); X = every run failed. Baseline: " + plan.baseline.Slug() +
       ". Paper numbers are on fr3/walking_xyz (tab:runtime_profile, tab:depth_ablation_full) "
-      "or averaged over eight fr1 sequences (tab:feature_budget), with DepthAnythingV2 (DAv2) "
+      "or the mean of eight fr1 per-sequence median ATEs (tab:feature_budget), with "
+      "DepthAnythingV2 (DAv2) "
       "unless named.\n\n";
   md += MarkdownTable({"Group", "Configuration", "Runs ok", "ATE se3 (m)", "ATE sim3 (m)",
                        "Sim3 scale", "FPS", "Paper (m)", "Note"},

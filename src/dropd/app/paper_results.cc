@@ -138,4 +138,22 @@ const PaperTable& PaperFeatureBudget() {
   return table;
 }
 
+const PaperTable& PaperTemporalConsistency() {
+  static const PaperTable table{
+      "tab:slam_performance_full",
+      "Temporal consistency of monocular depth estimators on fr3_walking_xyz (CV = std / mean "
+      "over frames)",
+      {"RMSE (m)", "Scale CV", "RMSE CV", "MAE CV", "AbsRel CV", "ATE (m)"},
+      {
+          {"DepthAnythingV2", {"4.453", "0.0493", "0.367", "0.367", "0.591", "0.0142"}},
+          {"DepthPro", {"4.938", "0.0524", "0.344", "0.406", "0.594", "0.0157"}},
+          {"VideoDepthAnything", {"4.865", "0.0896", "0.427", "0.513", "0.591", "0.0160"}},
+          {"UniDepthV2", {"4.776", "0.0508", "0.376", "0.408", "0.662", "0.0173"}},
+          {"Metric3DV2", {"3.477", "0.0648", "0.385", "0.372", "0.495", "0.0234"}},
+      }};
+  return table;
+}
+
+std::string PaperFullSystemFps() { return PaperRuntimeAblation().Cell("Full system", "FPS"); }
+
 }  // namespace dropd::app

@@ -34,8 +34,19 @@ const PaperTable& PaperRuntimeAblation();
 // 10 m, 15 m, Global, Original.
 const PaperTable& PaperDepthAblation();
 // Feature budget (median ATE over runs) on eight fr1 sequences; rows are sequences plus
-// "Average", columns "UniDepthV2 1000" ... "DepthAnythingV2 3000".
+// "Average" (the mean of the eight per-sequence medians above it), columns "UniDepthV2 1000" ...
+// "DepthAnythingV2 3000". Its UniDepthV2 2000 column is the UniDepthV2 row of the static table.
 const PaperTable& PaperFeatureBudget();
+// Temporal consistency of five depth estimators on fr3/walking_xyz (tab:slam_performance_full):
+// per-frame RMSE (m; 3.477 for Metric3DV2 to 4.938 for DepthPro), the coefficients of variation
+// over frames of the scale, RMSE, MAE and AbsRel, and the SLAM ATE (m).
+const PaperTable& PaperTemporalConsistency();
+
+// The paper's throughput: the full system on fr3/walking_xyz (tab:runtime_profile), also the
+// abstract's "22 FPS on a single GPU", measured on an Intel i9-13900K with an NVIDIA RTX 4090
+// (vision modules on CUDA streams, back end on the CPU).
+std::string PaperFullSystemFps();
+inline constexpr const char* kPaperHardware = "RTX 4090 GPU + i9-13900K";
 
 // Row names of the paper's own results (the "Ours ..." rows) in the two benchmark tables.
 inline constexpr const char* kPaperOursRgbd = "Ours (RGB-D)";

@@ -1,16 +1,15 @@
 #pragma once
 
-// Assembles a runnable DropD pipeline from a RunConfig: the input sequence, its camera, the three
-// perception modules (networks, sensor depth, or the simulator's depth model and ground-truth
-// masks), the front end and the SLAM back end. The one place where the layers are wired together.
+// Assembles a runnable DropD pipeline from a RunConfig: the input sequence and its camera, plus
+// the perception modules, front end and SLAM back end of a TrackingPipeline (system layer), which
+// dropd::System builds the same way for library users.
 
 #include <memory>
 #include <string>
 
-#include "dropd/app/run_config.h"
-#include "dropd/frontend/frontend.h"
 #include "dropd/io/sequence_reader.h"
-#include "dropd/slam/slam_system.h"
+#include "dropd/system/run_config.h"
+#include "dropd/system/tracking_pipeline.h"
 
 namespace dropd::app {
 
@@ -20,21 +19,16 @@ class Pipeline {
   explicit Pipeline(const RunConfig& config);
 
   io::SequenceReader& reader() { return *reader_; }
-  const PinholeCamera& camera() const { return camera_; }
-  frontend::Frontend& frontend() { return *frontend_; }
-  slam::SlamSystem& slam() { return *slam_; }
-  const std::string& depth_name() const { return depth_name_; }
-  bool depth_is_sensor() const { return depth_is_sensor_; }
-  const std::string& segmenter_name() const { return segmenter_name_; }
+  const PinholeCamera& camera() const { return tracking_->camera(); }
+  frontend::Frontend& frontend() { return tracking_->frontend(); }
+  slam::SlamSystem& slam() { return tracking_->slam(); }
+  const std::string& depth_name() const { return tracking_->depth_name(); }
+  bool depth_is_sensor() const { return tracking_->depth_is_sensor(); }
+  const std::string& segmenter_name() const { return tracking_->segmenter_name(); }
 
  private:
   std::unique_ptr<io::SequenceReader> reader_;
-  PinholeCamera camera_;
-  std::unique_ptr<frontend::Frontend> frontend_;
-  std::unique_ptr<slam::SlamSystem> slam_;
-  std::string depth_name_;
-  std::string segmenter_name_;
-  bool depth_is_sensor_ = false;
+  std::unique_ptr<TrackingPipeline> tracking_;
 };
 
 }  // namespace dropd::app

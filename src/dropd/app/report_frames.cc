@@ -34,13 +34,26 @@ std::optional<std::pair<double, double>> DepthRange(const cv::Mat& depth) {
   return std::make_pair(lo, std::max(hi, lo + 1e-3));
 }
 
-cv::Mat Render(const frontend::FeatureFrame& f, const io::InputFrame& input) {
+int CountDropped(const std::vector<bool>& dropped) {
+  return static_cast<int>(std::count(dropped.begin(), dropped.end(), true));
+}
+
+cv::Mat Render(const frontend::FeatureFrame& f, const io::InputFrame& input,
+               const std::vector<bool>& dropped_by_geometry) {
   const cv::Mat image = !input.image.empty() ? input.image : f.color;
+  // Keypoints the motion check dropped are drawn as red crosses; those inside the class mask were
+  // removed before and show as the mask panel.
+  std::vector<cv::KeyPoint> kept, by_geometry;
+  for (std::size_t i = 0; i < f.keypoints.size(); ++i) {
+    const bool dropped = i < dropped_by_geometry.size() && dropped_by_geometry[i];
+    (dropped ? by_geometry : kept).push_back(f.keypoints[i]);
+  }
   std::vector<cv::Mat> panels;
-  panels.push_back(frontend::DrawKeypoints(image, f.keypoints,
-                                           std::to_string(f.size()) + " static keypoints, " +
-                                               std::to_string(f.num_removed_dynamic) +
-                                               " dynamic removed"));
+  panels.push_back(frontend::DrawKeypoints(
+      image, kept,
+      std::to_string(kept.size()) + " static, " + std::to_string(f.num_removed_dynamic) +
+          " dropped by class, " + std::to_string(by_geometry.size()) + " by geometry (x)",
+      by_geometry));
   if (!f.dynamic_mask.empty()) {
     panels.push_back(frontend::OverlayMask(image, f.dynamic_mask, "dilated dynamic mask"));
   }
@@ -87,11 +100,11 @@ bool ReportFrameSampler::Chosen(std::size_t position) const {
   return position % options_.unknown_length_stride == 0;
 }
 
-void ReportFrameSampler::Offer(const frontend::FeatureFrame& features,
-                               const io::InputFrame& input) {
+void ReportFrameSampler::Offer(const frontend::FeatureFrame& features, const io::InputFrame& input,
+                               const std::vector<bool>& dropped_by_geometry) {
   const std::size_t position = seen_++;
   if (!Chosen(position) || !features.ok()) return;
-  cv::Mat picture = Render(features, input);
+  cv::Mat picture = Render(features, input, dropped_by_geometry);
   if (picture.empty()) return;
   cv::resize(picture, picture, cv::Size(), options_.scale, options_.scale, cv::INTER_AREA);
   std::vector<unsigned char> bytes;
@@ -102,7 +115,9 @@ void ReportFrameSampler::Offer(const frontend::FeatureFrame& features,
   image.timestamp = features.timestamp;
   image.caption = "frame " + std::to_string(features.index) + ": " +
                   std::to_string(features.num_detected) + " detected, " +
-                  std::to_string(features.size()) + " kept, " +
+                  std::to_string(features.size()) + " kept by the masks, " +
+                  std::to_string(features.num_removed_dynamic) + " dropped by class, " +
+                  std::to_string(CountDropped(dropped_by_geometry)) + " dropped by geometry, " +
                   std::to_string(features.num_without_depth) + " without depth";
   image.base64 = Base64Encode(bytes);
   images_.push_back(std::move(image));

@@ -38,8 +38,10 @@ class ReportFrameSampler {
   // `total_frames`: how many frames the run will see, if known.
   ReportFrameSampler(std::optional<std::size_t> total_frames, const Options& options);
 
-  // Call for every frame, in order; renders the chosen ones.
-  void Offer(const frontend::FeatureFrame& features, const io::InputFrame& input);
+  // Call for every frame, in order; renders the chosen ones. `dropped_by_geometry` (per keypoint
+  // of `features`, may be empty) marks what the motion consistency check dropped after tracking.
+  void Offer(const frontend::FeatureFrame& features, const io::InputFrame& input,
+             const std::vector<bool>& dropped_by_geometry = {});
   const std::vector<ReportImage>& images() const { return images_; }
 
  private:

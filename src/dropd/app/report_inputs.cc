@@ -81,6 +81,7 @@ std::vector<ReportFrameRow> ParseFramesCsv(const std::string& text, const std::s
       row.state = f[column["state"]];
       row.keypoints = integer("keypoints");
       row.removed_dynamic = integer("removed_dynamic");
+      row.dropped_geometry = integer("dropped_geometry");
       row.matches = integer("matches");
       row.inliers = integer("inliers");
       row.keyframe = integer("keyframe") != 0;

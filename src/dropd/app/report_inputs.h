@@ -22,7 +22,8 @@ struct ReportFrameRow {
   double timestamp = 0.0;
   std::string state;
   int keypoints = 0;
-  int removed_dynamic = 0;
+  int removed_dynamic = 0;   // dropped by class (mask)
+  int dropped_geometry = 0;  // dropped by the motion consistency check (0 in older files)
   int matches = 0;
   int inliers = 0;
   bool keyframe = false;

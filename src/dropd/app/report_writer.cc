@@ -161,7 +161,13 @@ std::string TrackingSection(const std::vector<ReportFrameRow>& frames, double t0
   SvgSeries keypoints{"static keypoints", "#7a7a7a", {}, {}, false};
   SvgSeries inliers{"inliers", kEstColour, {}, {}, false};
   SvgSeries keyframes{"keyframe inserted", kErrorColour, {}, {}, true};
+  SvgSeries by_class{"dropped by class", "#c46bd6", {}, {}, false};
+  SvgSeries by_geometry{"dropped by geometry", "#e07b26", {}, {}, false};
   for (const auto& f : frames) {
+    by_class.x.push_back(f.timestamp - t0);
+    by_class.y.push_back(f.removed_dynamic);
+    by_geometry.x.push_back(f.timestamp - t0);
+    by_geometry.y.push_back(f.dropped_geometry);
     times.push_back(f.timestamp - t0);
     states.push_back(f.state);
     keypoints.x.push_back(f.timestamp - t0);
@@ -190,7 +196,7 @@ std::string TrackingSection(const std::vector<ReportFrameRow>& frames, double t0
   o.title = "keypoints and tracking inliers per frame";
   o.x_label = "time [s]";
   o.y_label = "count";
-  s << LineChartSvg({keypoints, inliers, keyframes}, o);
+  s << LineChartSvg({keypoints, inliers, keyframes, by_class, by_geometry}, o);
   return s.str();
 }
 
@@ -227,7 +233,8 @@ std::string FramesSection(const std::vector<ReportImage>& images) {
            "<p class=\"note\">No frame pictures (they are kept only while a run goes: "
            "use <code>dropd run --report</code>).</p>";
   }
-  s << "<p class=\"note\">Left: static keypoints (colour = pyramid level); middle: dilated "
+  s << "<p class=\"note\">Left: static keypoints (colour = pyramid level; red crosses: "
+       "dropped by the motion consistency check, slam.motion_check); middle: dilated "
        "dynamic mask; right: depth in false colour (metres).</p>";
   for (const auto& image : images) {
     s << "<figure><img alt=\"frame " << image.index << "\" src=\"data:" << image.mime << ";base64,"

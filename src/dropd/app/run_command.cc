@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 
 #include "dropd/app/commands.h"
@@ -11,6 +12,7 @@
 #include "dropd/app/output_folder.h"
 #include "dropd/app/run_job.h"
 #include "dropd/app/run_options.h"
+#include "dropd/app/viewer_flags.h"
 #include "dropd/core/errors.h"
 
 namespace dropd::app {
@@ -34,15 +36,18 @@ void CheckSomethingTracked(const nlohmann::json& m, const RunConfig& config) {
                            " unusable); the results in the output folder say more");
 }
 
-int RunMain(const RunFlags& flags) {
+int RunMain(const RunFlags& flags, const ViewerFlags& viewer_flags) {
   RunConfig config = ResolveRunConfig(flags);
   LogRunConfig(config);
   if (flags.save_map) OutputFolder::CheckWritableFile(*flags.save_map, "--save-map");
+  // Before the output folder and the pipeline: a taken port fails the run before any work.
+  const std::unique_ptr<viewer::LiveViewer> viewer = StartViewer(viewer_flags);
   const OutputFolder out(flags.out, flags.overwrite);
   RunJobOptions options;
   options.out_dir = out.path();
   options.report = flags.report;
   options.save_map = flags.save_map;
+  options.viewer = viewer.get();
   RunJobResult job;
   try {
     job = RunToFolder(config, options);
@@ -57,6 +62,7 @@ int RunMain(const RunFlags& flags) {
     if (job.report) std::printf("  report %s\n", job.report->string().c_str());
   }
   if (job.interrupted) return InterruptExitCode();
+  if (viewer) LingerWithDefaultSignals(*viewer);
   CheckSomethingTracked(job.metrics, config);
   return 0;
 }
@@ -65,9 +71,13 @@ int RunMain(const RunFlags& flags) {
 
 void AddRunCommand(CLI::App& app, CommandRunner* runner) {
   auto flags = std::make_shared<RunFlags>();
-  auto* cmd = app.add_subcommand("run", "Run DropD-SLAM on a sequence and write trajectory, map and metrics");
+  auto viewer = std::make_shared<ViewerFlags>();
+  auto* cmd = app.add_subcommand(
+      "run", "Run DropD-SLAM on a sequence and write trajectory, map and metrics");
   AddRunFlags(cmd, flags.get());
-  cmd->callback([runner, flags] { *runner = [flags] { return RunMain(*flags); }; });
+  AddViewerFlags(cmd, viewer.get());
+  cmd->callback(
+      [runner, flags, viewer] { *runner = [flags, viewer] { return RunMain(*flags, *viewer); }; });
 }
 
 }  // namespace dropd::app

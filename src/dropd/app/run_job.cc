@@ -7,6 +7,7 @@
 #include "dropd/app/report_writer.h"
 #include "dropd/app/run_outputs.h"
 #include "dropd/app/run_session.h"
+#include "dropd/viewer/live_viewer.h"
 
 namespace dropd::app {
 namespace {
@@ -37,11 +38,18 @@ RunJobResult RunToFolder(const RunConfig& config, const RunJobOptions& options) 
   if (options.report) {
     sampler = std::make_unique<ReportFrameSampler>(ExpectedFrames(pipeline, config),
                                                    options.report_frames);
-    hooks.inspect = [&](const frontend::FeatureFrame& f, const io::InputFrame& in) {
-      sampler->Offer(f, in);
+    hooks.inspect = [&](const frontend::FeatureFrame& f, const io::InputFrame& in,
+                        const std::vector<bool>& dropped_by_geometry) {
+      sampler->Offer(f, in, dropped_by_geometry);
+    };
+  }
+  if (options.viewer != nullptr) {
+    hooks.tracked = [&](const frontend::FeatureFrame& f, const slam::TrackingResult& r) {
+      options.viewer->Offer(f, r, pipeline.slam());
     };
   }
   const RunResult run = RunSession(pipeline, config, hooks);
+  if (options.viewer != nullptr) options.viewer->PublishFinal(pipeline.slam());
   progress.Finish();
   RunJobResult result;
   result.interrupted = run.interrupted;

@@ -11,7 +11,11 @@
 #include <string>
 
 #include "dropd/app/report_frames.h"
-#include "dropd/app/run_config.h"
+#include "dropd/system/run_config.h"
+
+namespace dropd::viewer {
+class LiveViewer;
+}  // namespace dropd::viewer
 
 namespace dropd::app {
 
@@ -22,6 +26,7 @@ struct RunJobOptions {
   std::optional<std::string> save_map;  // write the final map here
   std::string progress_label = "dropd run";
   bool handle_interrupt = true;  // SIGINT finishes the current frame and writes results
+  viewer::LiveViewer* viewer = nullptr;  // gets every tracked frame and the final map, if set
 };
 
 struct RunJobResult {

@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "dropd/app/run_config.h"
+#include "dropd/system/run_config.h"
 
 namespace dropd::app {
 

@@ -30,7 +30,8 @@ std::string FramesCsv(const RunResult& run) {
     for (const auto& [k, v] : f.timings_ms) keys.insert(k);
   }
   std::ostringstream out;
-  out << "index,timestamp,state,method,keypoints,removed_dynamic,without_depth,matches,inliers,keyframe,depth_scale,depth_sigma_factor";
+  out << "index,timestamp,state,method,keypoints,removed_dynamic,without_depth,matches,inliers,"
+         "keyframe,depth_scale,depth_sigma_factor,dropped_geometry,culled_dynamic_points";
   for (const auto& k : keys) out << "," << k << "_ms";
   out << "\n";
   for (const auto& f : run.frames) {
@@ -38,7 +39,8 @@ std::string FramesCsv(const RunResult& run) {
     out.precision(6);
     out << f.timestamp << "," << f.state << "," << f.method << "," << f.keypoints << ","
         << f.removed_dynamic << "," << f.without_depth << "," << f.matches << "," << f.inliers << ","
-        << (f.keyframe ? 1 : 0) << "," << f.depth_scale << "," << f.depth_sigma_factor;
+        << (f.keyframe ? 1 : 0) << "," << f.depth_scale << "," << f.depth_sigma_factor << ","
+        << f.dropped_geometry << "," << f.culled_dynamic_points;
     out.precision(3);
     for (const auto& k : keys) {
       const auto it = f.timings_ms.find(k);
@@ -88,10 +90,20 @@ nlohmann::json FrameCounts(const RunResult& run) {
     lost += f.state == "lost" || f.state == "not_initialized";
     keyframes_inserted += f.keyframe;
   }
+  long dropped_class = 0, dropped_geometry = 0, culled = 0;
+  for (const auto& f : run.frames) {
+    dropped_class += f.removed_dynamic;
+    dropped_geometry += f.dropped_geometry;
+    culled += f.culled_dynamic_points;
+  }
   nlohmann::json m = {{"frames", run.frames.size()}, {"tracked_frames", tracked},
                       {"weak_frames", weak},         {"lost_frames", lost},
                       {"unusable_frames", unusable}, {"keyframes_inserted", keyframes_inserted}};
   if (unusable > 0) m["first_frame_error"] = first_error;
+  // Keypoints summed over frames: inside a class mask vs. flagged by the motion check.
+  m["dynamic"] = {{"dropped_by_class", dropped_class},
+                  {"dropped_by_geometry", dropped_geometry},
+                  {"culled_map_points", culled}};
   return m;
 }
 

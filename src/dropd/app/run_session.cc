@@ -19,7 +19,7 @@ struct Processed {
   io::InputFrame input;
 };
 
-FrameLog Track(Pipeline& pipeline, const Processed& item) {
+FrameLog Track(Pipeline& pipeline, const Processed& item, const RunHooks& hooks) {
   FrameLog log;
   log.index = item.features.index;
   log.timestamp = item.features.timestamp;
@@ -29,6 +29,7 @@ FrameLog Track(Pipeline& pipeline, const Processed& item) {
   log.timings_ms = item.features.timings_ms;
   log.error = item.features.error;
   const slam::TrackingResult result = pipeline.slam().Track(item.features);
+  if (hooks.tracked) hooks.tracked(item.features, result);
   log.state = slam::TrackingStateName(result.state);
   log.method = result.method;
   log.matches = result.matches;
@@ -36,6 +37,9 @@ FrameLog Track(Pipeline& pipeline, const Processed& item) {
   log.keyframe = result.new_keyframe != nullptr;
   log.depth_scale = result.depth_scale;
   log.depth_sigma_factor = result.depth_sigma_factor;
+  log.dropped_geometry = result.dropped_geometry;
+  log.culled_dynamic_points = result.culled_dynamic_points;
+  if (hooks.inspect) hooks.inspect(item.features, item.input, result.dropped_by_geometry);
   log.timings_ms["tracking"] = result.tracking_ms;
   return log;
 }
@@ -65,8 +69,7 @@ RunResult RunSession(Pipeline& pipeline, const RunConfig& config, const RunHooks
     return config.max_frames == 0 || done < config.max_frames;
   };
   const auto consume = [&](const Processed& item) {
-    if (hooks.inspect) hooks.inspect(item.features, item.input);
-    result.frames.push_back(Track(pipeline, item));
+    result.frames.push_back(Track(pipeline, item, hooks));
     if (hooks.progress) hooks.progress(result.frames.size(), total);
     if (hooks.periodic && result.frames.size() % static_cast<std::size_t>(config.flush_every_frames) == 0) {
       hooks.periodic();

@@ -22,7 +22,9 @@ struct FrameLog {
   std::string state;
   std::string method;
   int keypoints = 0;
-  int removed_dynamic = 0;
+  int removed_dynamic = 0;        // dropped by class: inside the dilated segmentation mask
+  int dropped_geometry = 0;       // dropped by the motion consistency check
+  int culled_dynamic_points = 0;  // map points the motion check culled
   int without_depth = 0;
   int matches = 0;
   int inliers = 0;
@@ -39,8 +41,14 @@ struct RunHooks {
   // Called every `flush_every_frames` frames, e.g. to rewrite the trajectory on disk.
   std::function<void()> periodic;
   const std::atomic<bool>* stop = nullptr;  // set by SIGINT: finish the current frame, then stop
-  // Optional: sees every front-end output before tracking (reports keep a few frames).
-  std::function<void(const frontend::FeatureFrame&, const io::InputFrame&)> inspect;
+  // Optional: sees every front-end output after it was tracked, with the keypoints the motion
+  // check dropped (per keypoint, empty if none); reports keep a few frames.
+  std::function<void(const frontend::FeatureFrame&, const io::InputFrame&,
+                     const std::vector<bool>& dropped_by_geometry)>
+      inspect;
+  // Optional: called on the tracking thread right after each frame is tracked (the live viewer
+  // takes a snapshot here); must return quickly.
+  std::function<void(const frontend::FeatureFrame&, const slam::TrackingResult&)> tracked;
 };
 
 struct RunResult {

@@ -5,7 +5,9 @@
 #include <fstream>
 
 #include "dropd/app/batch_summary.h"
+#include "dropd/app/paper_results.h"
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
 #include "dropd/io/atomic_file_writer.h"
 #include "dropd/sim/photo_scenarios.h"
 #include "dropd/sim/scenario.h"
@@ -61,6 +63,11 @@ void SuiteOptions::Check() const {
   if (jobs < 1) throw ConfigError("--jobs", "must be >= 1");
   if (frames < 0) throw ConfigError("--frames", "must be >= 0 (0 = the scenarios' defaults)");
   if (photo_dir.empty()) throw ConfigError("--photo-dir", "must name a folder of photos");
+  if (features) CheckIntRange("--features", *features, 1, kMaxFeatureBudget);
+  std::error_code ec;
+  if (!config_file.empty() && !fs::is_regular_file(config_file, ec)) {
+    throw ConfigError("--config", "'" + config_file.string() + "' is not a file");
+  }
 }
 
 std::string SuiteOptions::RunDepth() const { return depth == kExactDepth ? "sensor" : depth; }
@@ -95,27 +102,34 @@ SequenceScan PrepareSuiteSequences(const SuiteOptions& options, const fs::path& 
 BenchOptions SuiteBenchOptions(const SuiteOptions& options) {
   BenchOptions bench;
   bench.runs = options.runs;
-  bench.configs.push_back({options.RunDepth(), options.keypoints, options.masks, std::nullopt});
+  bench.configs.push_back({options.RunDepth(), options.keypoints, options.masks, options.features});
   bench.extra_args = options.extra_args;
+  bench.config_file = options.config_file;
   return bench;
 }
 
 std::string FormatSuiteMarkdown(const SequenceScan& scan, const SuiteOptions& options,
                                 const BenchResults& results) {
   std::string md = "## Suite " + options.name + "\n\ndepth=" + options.depth +
-                   " keypoints=" + options.keypoints + " masks=" + options.masks + ", " +
-                   std::to_string(options.runs) +
-                   " run(s) per sequence: median ATE RMSE in metres; X = every run failed, "
-                   "(k/n) = only k of n runs gave an ATE.\n\n";
+                   " keypoints=" + options.keypoints + " masks=" + options.masks;
+  if (options.features) md += " features=" + std::to_string(*options.features);
+  if (!options.config_file.empty()) md += " config=" + options.config_file.string();
+  md += ", " + std::to_string(options.runs) +
+        " run(s) per sequence: median ATE RMSE in metres; X = every run failed, "
+        "(k/n) = only k of n runs gave an ATE.\n\n";
   std::vector<std::vector<std::string>> rows;
   for (std::size_t s = 0; s < scan.sequences.size(); ++s) {
     const RunStats& r = results.stats.at(s).at(0);
     rows.push_back({scan.sequences[s].key, NumberCell(r.median_frames, 0), AteCell(r, false),
                     AteCell(r, true), NumberCell(r.median_sim3_scale, 3),
-                    NumberCell(r.median_fps, 1)});
+                    NumberCell(r.median_fps, 1), PaperFullSystemFps()});
   }
-  md += MarkdownTable({"sequence", "frames", "ATE se3 (m)", "ATE sim3 (m)", "sim3 scale", "FPS"},
-                      rows);
+  md += MarkdownTable(
+      {"sequence", "frames", "ATE se3 (m)", "ATE sim3 (m)", "sim3 scale", "FPS", "Paper FPS"},
+      rows);
+  md += '\n';
+  md += PaperFpsNote();
+  md += '\n';
   for (std::size_t s = 0; s < scan.sequences.size(); ++s) {
     const RunStats& r = results.stats.at(s).at(0);
     if (!r.first_error.empty()) md += "\n- " + scan.sequences[s].key + ": " + r.first_error;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@ struct SuiteOptions {
   std::uint64_t seed = 1;  // scene and motion seed of every sequence
   std::filesystem::path photo_dir = sim::kDefaultPhotoDir;  // sim.photo_dir
   std::vector<std::string> extra_args;                      // passed to every `dropd run`
+  std::filesystem::path config_file;  // base YAML of every run (--config); empty = defaults
+  std::optional<int> features;        // --features of every run; nullopt = the config's budget
 
   // ConfigError naming the flag.
   void Check() const;

@@ -48,6 +48,9 @@ int RunBenchSuite(SuiteArgs args) {
     args.options.extra_args.push_back("--depth-prior");
     args.options.extra_args.push_back(args.depth_prior);
   }
+  if (!args.options.config_file.empty()) {
+    args.options.config_file = std::filesystem::absolute(args.options.config_file);
+  }
   const SuiteOptions& options = args.options;
   options.Check();
   const std::filesystem::path out = std::filesystem::absolute(args.out);
@@ -97,7 +100,11 @@ void AddBenchSuiteCommand(CLI::App* bench, CommandRunner* runner) {
   suite->add_option("--keypoints", o.keypoints, "keynet | orb")->capture_default_str();
   suite->add_option("--masks", o.masks, "gt | yolo | selfie | none")->capture_default_str();
   suite->add_flag("--sequential", args->sequential, "Deterministic single-threaded runs");
-  suite->add_option("--depth-prior", args->depth_prior, "doubt | fixed | orbslam3 (dropd run --depth-prior)");
+  suite->add_option("--depth-prior", args->depth_prior,
+                    "doubt | fixed | orbslam3 (dropd run --depth-prior)");
+  suite->add_option("--config", o.config_file,
+                    "Base YAML config of every run (e.g. keypoints.keynet.nms_size)");
+  suite->add_option("--features", o.features, "Feature budget of every run (--features)");
   suite->add_flag("--no-resume", args->no_resume, "Rerun jobs that already finished");
   suite->callback([runner, args] { *runner = [args] { return RunBenchSuite(*args); }; });
 }

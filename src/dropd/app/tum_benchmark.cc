@@ -219,6 +219,15 @@ BenchResults CollectBenchResults(const SequenceScan& scan, const BenchOptions& o
   return out;
 }
 
+std::string PaperFpsNote() {
+  std::string note = "FPS is ours on this machine; \"Paper FPS\" is the paper's full system (";
+  note += PaperFullSystemFps();
+  note += " FPS on fr3/walking_xyz, ";
+  note += kPaperHardware;
+  note += ", tab:runtime_profile).";
+  return note;
+}
+
 std::string FormatBenchMarkdown(const SequenceScan& scan, const BenchOptions& options,
                                 const BenchResults& results) {
   std::string md =
@@ -233,17 +242,20 @@ std::string FormatBenchMarkdown(const SequenceScan& scan, const BenchOptions& op
     const FoundSequence& seq = scan.sequences[s];
     for (std::size_t c = 0; c < options.configs.size(); ++c) {
       const RunStats& st = results.stats[s][c];
-      rows.push_back({seq.key + (seq.paper_index ? "" : " (extra)"), options.configs[c].Label(),
-                      NumberCell(st.median_frames, 0),
-                      std::to_string(st.ok) + "/" + std::to_string(st.runs), AteCell(st),
-                      AteCell(st, true), NumberCell(st.median_sim3_scale, kScaleDecimals),
-                      NumberCell(st.median_fps, kFpsDecimals), PaperReference(seq)});
+      rows.push_back(
+          {seq.key + (seq.paper_index ? "" : " (extra)"), options.configs[c].Label(),
+           NumberCell(st.median_frames, 0), std::to_string(st.ok) + "/" + std::to_string(st.runs),
+           AteCell(st), AteCell(st, true), NumberCell(st.median_sim3_scale, kScaleDecimals),
+           NumberCell(st.median_fps, kFpsDecimals), PaperFullSystemFps(), PaperReference(seq)});
     }
   }
-  md += "### Per sequence\n\n" +
-        MarkdownTable({"Sequence", "Configuration", "Frames", "Runs ok", "ATE se3 (m)",
-                       "ATE sim3 (m)", "Sim3 scale", "FPS", "Paper RGB-D / mono DAv2 (m)"},
-                      rows);
+  md += "### Per sequence\n\n" + MarkdownTable({"Sequence", "Configuration", "Frames", "Runs ok",
+                                                "ATE se3 (m)", "ATE sim3 (m)", "Sim3 scale", "FPS",
+                                                "Paper FPS", "Paper RGB-D / mono DAv2 (m)"},
+                                               rows);
+  md += '\n';
+  md += PaperFpsNote();
+  md += '\n';
   md += "\n### Notes\n\n";
   for (const std::string& note : scan.missing) md += "- " + note + "\n";
   for (std::size_t s = 0; s < scan.sequences.size(); ++s) {

@@ -76,6 +76,9 @@ struct BenchResults {
 BenchResults CollectBenchResults(const SequenceScan& scan, const BenchOptions& options,
                                  const std::vector<BatchJobResult>& results);
 
+// One sentence saying what the "Paper FPS" column beside ours is (the paper's speed and hardware).
+std::string PaperFpsNote();
+
 // results.md: the paper's two tables with our rows added, a per-sequence detail table (se3 and
 // sim3 ATE, scale, frames, FPS) and the notes on missing sequences and failures.
 std::string FormatBenchMarkdown(const SequenceScan& scan, const BenchOptions& options,

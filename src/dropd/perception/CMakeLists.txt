@@ -32,6 +32,7 @@ set(DROPD_PERCEPTION_SOURCES
   torch_pickle_reader.cc
   torch_pickle_reader_machine.cc
   yolo_decoder.cc
+  yolo_model_family.cc
   yolo_segmenter.cc
 )
 

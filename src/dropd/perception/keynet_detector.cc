@@ -45,7 +45,9 @@ void KeyNetDetector::Options::Check() const {
   const std::string k = "keypoints.keynet.";
   CheckIntRange(k + "num_levels", num_levels, 1, kMaxPyramidLevels);
   if (!(scale_factor > 1.0)) throw ConfigError(k + "scale_factor", "must be > 1");
-  if (nms_size < 1 || nms_size % 2 == 0) throw ConfigError(k + "nms_size", "must be odd and >= 1");
+  if (nms_size < 1 || nms_size % 2 == 0 || nms_size > kMaxNmsSize) {
+    throw ConfigError(k + "nms_size", "must be odd, in [1, " + std::to_string(kMaxNmsSize) + "]");
+  }
   if (border_px < 0) throw ConfigError(k + "border_px", "must be >= 0");
   if (!std::isfinite(score_threshold)) throw ConfigError(k + "score_threshold", "must be finite");
   if (!(min_score_above_flat >= 0.0f) || !std::isfinite(min_score_above_flat)) {

@@ -3,8 +3,9 @@
 // Key.Net keypoints over an image pyramid (the paper uses five levels), ready for ORB description.
 // Each level's Key.Net score map gives candidates by non-maximum suppression (local maxima of a
 // window, above a threshold, away from the border); the budget is split over levels by area (as
-// Key.Net's own extractor does), each level's share is spread uniformly over the image, and the
-// kept keypoints get the intensity-centroid orientation of their level.
+// Key.Net's own extractor does), each level's share is selected (a uniform grid by default, the
+// strongest with KeypointSelectionOptions::mode "strongest"), and the kept keypoints get the
+// intensity-centroid orientation of their level.
 //
 // Cost: the network's internal 3-level pyramid uses factor 1.2. When the detector's scale factor is
 // 1.2^m (1.2, 1.44, ...), pyramid level k is internal level m*k of the base image, so the learnable
@@ -38,7 +39,10 @@ class KeyNetDetector : public KeypointDetector {
     double scale_factor = 1.2;  // between levels; 1.2^m shares network features
     // Side of the non-maximum suppression window, odd, level px. Key.Net score maps are smooth
     // (4 stacked 5x5 layers): 3 is needed for ~2000 maxima per 640x480 frame over 5 levels.
+    // Key.Net's reference extractor uses 15 (configs/paper_*.yaml): about 1000 maxima on a fr1/xyz
+    // frame, so budgets above that are not filled.
     int nms_size = 3;
+    static constexpr int kMaxNmsSize = 63;  // larger windows leave a few maxima per level
     int border_px = 16;            // no keypoints this close to a level's border (ORB patch)
     float score_threshold = 0.0f;  // candidates need a score above this (Key.Net: > 0)
     // ... and this much above the network's flat-image response (KeyNetModel::FlatResponse):

@@ -12,6 +12,7 @@ void KeypointOptions::Check() const {
     throw ConfigError("keypoints.detector", "'" + detector + "' is not one of keynet, orb");
   }
   CheckIntRange("keypoints.budget", budget, 1, kMaxFeatureBudget);
+  selection.Check();
   keynet.Check();
   orb.Check();
   descriptor.Check();
@@ -19,8 +20,13 @@ void KeypointOptions::Check() const {
 
 std::unique_ptr<KeypointDetector> MakeKeypointDetector(const KeypointOptions& options) {
   options.Check();
-  if (options.detector == "orb") return std::make_unique<OrbDetector>(options.orb);
+  if (options.detector == "orb") {
+    OrbDetector::Options orb = options.orb;
+    orb.selection = options.selection;
+    return std::make_unique<OrbDetector>(orb);
+  }
   KeyNetDetector::Options keynet = options.keynet;
+  keynet.selection = options.selection;
   if (!options.model_path.empty()) keynet.model_path = options.model_path;
   return std::make_unique<KeyNetDetector>(keynet);
 }

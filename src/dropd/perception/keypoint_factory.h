@@ -10,6 +10,7 @@
 
 #include "dropd/perception/keynet_detector.h"
 #include "dropd/perception/keypoint_detector.h"
+#include "dropd/perception/keypoint_selection.h"
 #include "dropd/perception/orb_descriptor_extractor.h"
 #include "dropd/perception/orb_detector.h"
 
@@ -21,6 +22,9 @@ struct KeypointOptions {
   std::filesystem::path model_path;  // Key.Net weights; empty: <DROPD_MODELS>/keynet/...
   KeyNetDetector::Options keynet;
   OrbDetector::Options orb;
+  // keypoints.selection.*: how either detector picks its budget from its candidates; replaces the
+  // detectors' own `selection` when they are made here, so both are selected alike.
+  KeypointSelectionOptions selection;
   OrbDescriptorExtractor::Options descriptor;
 
   void Check() const;  // ConfigError "keypoints.*"

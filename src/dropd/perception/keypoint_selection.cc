@@ -43,6 +43,11 @@ int CellIndex(const cv::Point2f& pt, double side, int grid_cols, int grid_rows) 
 }  // namespace
 
 void KeypointSelectionOptions::Check() const {
+  if (mode != kSelectionUniformGrid && mode != kSelectionStrongest) {
+    throw ConfigError(
+        "keypoints.selection.mode",
+        "'" + mode + "' is not one of " + kSelectionUniformGrid + ", " + kSelectionStrongest);
+  }
   if (!(cells_per_keypoint > 0.0)) {
     throw ConfigError("keypoints.selection.cells_per_keypoint", "must be > 0");
   }
@@ -87,6 +92,17 @@ std::vector<int> SelectUniform(const std::vector<cv::KeyPoint>& candidates, cv::
   return selected;
 }
 
+std::vector<int> SelectKeypoints(const std::vector<cv::KeyPoint>& candidates, cv::Size image_size,
+                                 int budget, const KeypointSelectionOptions& options) {
+  if (options.mode == kSelectionUniformGrid) {
+    return SelectUniform(candidates, image_size, budget, options);
+  }
+  if (budget <= 0) return {};
+  std::vector<int> order = StrengthOrder(candidates);
+  if (static_cast<int>(order.size()) > budget) order.resize(static_cast<std::size_t>(budget));
+  return order;
+}
+
 std::vector<int> LevelQuotas(int budget, int num_levels, double scale_factor, double exponent) {
   std::vector<int> quotas(static_cast<std::size_t>(std::max(0, num_levels)), 0);
   if (num_levels <= 0 || budget <= 0) return quotas;
@@ -116,7 +132,7 @@ std::vector<cv::KeyPoint> SelectAcrossLevels(
   for (std::size_t l = 0; l < candidates.size(); ++l) {
     taken[l].assign(candidates[l].size(), 0);
     const int want = (l < quotas.size() ? quotas[l] : 0) + carry;
-    const std::vector<int> picked = SelectUniform(candidates[l], image_size, want, options);
+    const std::vector<int> picked = SelectKeypoints(candidates[l], image_size, want, options);
     for (const int i : picked) taken[l][static_cast<std::size_t>(i)] = 1;
     carry = want - static_cast<int>(picked.size());
   }
@@ -131,7 +147,7 @@ std::vector<cv::KeyPoint> SelectAcrossLevels(
         origin.emplace_back(l, i);
       }
     }
-    for (const int p : SelectUniform(pool, image_size, carry, options)) {
+    for (const int p : SelectKeypoints(pool, image_size, carry, options)) {
       const auto [l, i] = origin[static_cast<std::size_t>(p)];
       taken[l][i] = 1;
     }

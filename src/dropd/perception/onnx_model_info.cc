@@ -17,6 +17,9 @@ namespace {
 constexpr int kModelIrVersion = 1;
 constexpr int kModelGraph = 7;
 constexpr int kModelOpsetImport = 8;
+constexpr int kModelMetadataProps = 14;
+constexpr int kEntryKey = 1;  // StringStringEntryProto
+constexpr int kEntryValue = 2;
 constexpr int kOpsetDomain = 1;
 constexpr int kOpsetVersion = 2;
 constexpr int kGraphNode = 1;
@@ -215,6 +218,22 @@ int64_t ParseOpset(std::string_view bytes) {
   return domain.empty() || domain == "ai.onnx" ? version : 0;
 }
 
+void ParseMetadataEntry(std::string_view bytes, std::map<std::string, std::string>* metadata) {
+  std::string key;
+  std::string value;
+  ProtoReader entry(bytes);
+  while (entry.Next()) {
+    if (entry.field() == kEntryKey && entry.wire() == kLengthDelimited) {
+      key = std::string(entry.Bytes());
+    } else if (entry.field() == kEntryValue && entry.wire() == kLengthDelimited) {
+      value = std::string(entry.Bytes());
+    } else {
+      entry.Skip();
+    }
+  }
+  if (!key.empty()) (*metadata)[key] = value;
+}
+
 }  // namespace
 
 OnnxModelInfo ReadOnnxModelInfo(const std::string& path) {
@@ -239,6 +258,8 @@ OnnxModelInfo ReadOnnxModelInfo(const std::string& path) {
         has_graph = true;
       } else if (model.field() == kModelOpsetImport && model.wire() == kLengthDelimited) {
         info.opset = std::max(info.opset, ParseOpset(model.Bytes()));
+      } else if (model.field() == kModelMetadataProps && model.wire() == kLengthDelimited) {
+        ParseMetadataEntry(model.Bytes(), &info.metadata);
       } else {
         model.Skip();
       }

@@ -5,6 +5,7 @@
 // reports a truncated file as an opaque parser error; decoding the few protobuf fields we need
 // ourselves gives precise ModelError messages and lets wrappers check shapes before the first run.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct OnnxModelInfo {
   // Graph inputs that are not initializers (old exporters list weights as inputs too).
   std::vector<TensorInfo> inputs;
   std::vector<TensorInfo> outputs;
+  // ModelProto.metadata_props: exporters record what the model is here (Ultralytics: "description",
+  // "task", "imgsz", "names", ...).
+  std::map<std::string, std::string> metadata;
 };
 
 // Throws ModelError if the file is missing, unreadable, truncated or not an ONNX model.

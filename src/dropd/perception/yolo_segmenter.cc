@@ -6,6 +6,7 @@
 #include "dropd/core/option_limits.h"
 #include "dropd/perception/coco_classes.h"
 #include "dropd/perception/letterbox.h"
+#include "dropd/perception/onnx_model_info.h"
 #include "dropd/perception/tensor_utils.h"
 
 namespace dropd::perception {
@@ -50,6 +51,12 @@ YoloSegmenter::YoloSegmenter(Options options) : options_(std::move(options)) {
   options_.Check();
   backend_ = MakeInferenceBackend(options_.backend);
   backend_->Load(options_.model_path);
+  // Only ONNX files carry exporter metadata; TorchScript files are named by their file name.
+  const bool onnx = backend_->Name() == "opencv";
+  family_ =
+      IdentifyYoloModel(options_.model_path, onnx ? ReadOnnxModelInfo(options_.model_path).metadata
+                                                  : std::map<std::string, std::string>{});
+  CheckYoloSegmentationTask(options_.model_path, family_);
   InspectInput();
   layout_.num_classes = options_.num_classes;
   decode_.score_threshold = options_.score_threshold;
@@ -65,10 +72,12 @@ YoloSegmenter::YoloSegmenter(Options options) : options_(std::move(options)) {
   const cv::Size size = layout_.network_size;
   const cv::Mat blank(size, CV_8UC3, cv::Scalar::all(options_.pad_value));
   InspectOutputs(RunNetwork(blank, ComputeLetterbox(size, size)));
-  spdlog::info("segmentation 'yolo': {} via {}, input {}x{} {}, {} anchors, {} classes, boxes {}",
-               options_.model_path, backend_->Name(), size.width, size.height,
-               input_nhwc_ ? "nhwc" : "nchw", layout_.num_anchors, layout_.num_classes,
-               layout_.boxes_normalized ? "normalised" : "in pixels");
+  spdlog::info(
+      "segmentation 'yolo': {} ({}, named by {}) via {}, input {}x{} {}, {} anchors, {} classes, "
+      "boxes {}",
+      options_.model_path, family_.name, family_.source, backend_->Name(), size.width, size.height,
+      input_nhwc_ ? "nhwc" : "nchw", layout_.num_anchors, layout_.num_classes,
+      layout_.boxes_normalized ? "normalised" : "in pixels");
 }
 
 YoloSegmenter::~YoloSegmenter() = default;
@@ -108,9 +117,11 @@ void YoloSegmenter::InspectInput() {
 
 void YoloSegmenter::InspectOutputs(const std::vector<cv::Mat>& outputs) {
   const std::string& path = options_.model_path;
-  const std::string expected =
-      "expected predictions [1,4+classes+32,anchors] and prototypes "
-      "[1,32,H/4,W/4] or [1,H/4,W/4,32]";
+  // YOLOv8-seg and YOLO11-seg share this head; the family name says what the file claims to be.
+  const std::string expected = "(" + family_.name +
+                               ") expected the YOLOv8/YOLO11-seg head: predictions "
+                               "[1,4+classes+32,anchors] and prototypes [1,32,H/4,W/4] or "
+                               "[1,H/4,W/4,32]";
   if (outputs.size() != 2) {
     throw ModelError(path, "has " + std::to_string(outputs.size()) + " outputs; " + expected);
   }

@@ -1,6 +1,7 @@
 #pragma once
 
-// Instance segmentation with YOLOv8/YOLO11 "-seg" models (COCO, person = 0). Supports both export
+// Instance segmentation with YOLOv8/YOLO11 "-seg" models (COCO, person = 0; the generations share
+// one head layout, yolo_model_family.h names which one a file is). Supports both export
 // layouts by inspecting the model's shapes: DropD's TFLite-converted ONNX (input [1,H,W,3] NHWC,
 // boxes normalised to [0,1], prototypes [1,H/4,W/4,32]) and the standard Ultralytics
 // ONNX/TorchScript export (input [1,3,H,W], boxes in network pixels, prototypes [1,32,H/4,W/4]).
@@ -15,6 +16,7 @@
 #include "dropd/perception/inference_backend.h"
 #include "dropd/perception/instance_segmenter.h"
 #include "dropd/perception/yolo_decoder.h"
+#include "dropd/perception/yolo_model_family.h"
 
 namespace dropd::perception {
 
@@ -53,6 +55,7 @@ class YoloSegmenter : public InstanceSegmenter {
   std::string Name() const override { return "yolo"; }
 
   const YoloHeadLayout& layout() const { return layout_; }
+  const YoloModelFamily& family() const { return family_; }
 
  private:
   void InspectInput();
@@ -62,6 +65,7 @@ class YoloSegmenter : public InstanceSegmenter {
   Options options_;
   std::unique_ptr<InferenceBackend> backend_;
   YoloHeadLayout layout_;
+  YoloModelFamily family_;
   bool input_nhwc_ = false;
   int predictions_output_ = 0;
   int protos_output_ = 1;

@@ -13,6 +13,9 @@ dropd_add_layer(sim
     lighting.cc
     lighting_baker.cc
     loop_motion.cc
+    mover_builder.cc
+    mover_scenarios.cc
+    moving_object.cc
     people_builder.cc
     photo_decor.cc
     photo_library.cc

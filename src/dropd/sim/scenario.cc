@@ -7,6 +7,7 @@
 #include "dropd/io/tum_trajectory_io.h"
 #include "dropd/sim/handheld_motion.h"
 #include "dropd/sim/loop_motion.h"
+#include "dropd/sim/mover_scenarios.h"
 #include "dropd/sim/people_builder.h"
 #include "dropd/sim/photo_decor.h"
 #include "dropd/sim/photo_scenarios.h"
@@ -50,7 +51,7 @@ std::unique_ptr<CameraMotion> MakeMotion(const std::string& name, const Scenario
     return std::make_unique<RotationMotion>(RotationMotion::Options{}, o.seed);
   }
   HandheldMotion::Options h;
-  if (name == "walking_people") {
+  if (name == "walking_people" || IsMoverScenario(name)) {
     h.eye = Vec3d(-1.6, 0.0, 1.4);
     h.target = Vec3d(2.5, 0.0, 0.9);
     h.eye_amplitude = Vec3d(0.15, 0.15, 0.05);
@@ -76,6 +77,7 @@ std::unique_ptr<CameraMotion> MakeMotion(const std::string& name, const Scenario
 int DefaultFrames(const std::string& name, const CameraMotion& motion, double fps) {
   if (name == "walking_people") return kWalkingFrames;
   if (IsPhotoScenario(name)) return PhotoScenarioFrames(name);
+  if (IsMoverScenario(name)) return MoverScenarioFrames(name);
   if (name == "loop_room") {
     const auto& loop = static_cast<const LoopMotion&>(motion);
     return static_cast<int>(std::ceil(kLoopRevisitFraction * loop.period() * fps));
@@ -98,7 +100,7 @@ void ScenarioOptions::Check() const {
     throw ConfigError("sim.size", "width and height must be in [16, 8192]");
   }
   if (!(fps > 0.0)) throw ConfigError("sim.fps", "must be positive");
-  if (IsPhotoScenario(name) && photo_dir.empty()) {
+  if ((IsPhotoScenario(name) || IsMoverScenario(name)) && photo_dir.empty()) {
     throw ConfigError("sim.photo_dir", "photo scenarios need a folder of photos");
   }
   if (dropout_start < 0 || dropout_frames < 0) {
@@ -113,6 +115,7 @@ std::vector<std::string> ScenarioNames() {
   std::vector<std::string> names = {"static_room", "walking_people", "loop_room", "low_texture",
                                     "fast_motion", "pure_rotation",  "tum_replay"};
   for (const std::string& name : PhotoScenarioNames()) names.push_back(name);
+  for (const std::string& name : MoverScenarioNames()) names.push_back(name);
   return names;
 }
 
@@ -161,6 +164,7 @@ Scenario MakeScenario(const ScenarioOptions& options) {
       AddDressedPerson(&s.scene, id++, WalkPath(spec.path), p, &rng);
     }
   }
+  if (IsMoverScenario(options.name)) AddMoverScenarioContent(options, &s.scene);
   s.scene.Finalize();
 
   const bool blur = options.motion_blur.value_or(options.name == "fast_motion" ||

@@ -47,6 +47,15 @@ void Scene::AddPerson(WalkingPerson person) {
   people_.push_back(std::move(person));
 }
 
+void Scene::AddMovingObject(MovingObject object) {
+  DROPD_ASSERT(!finalized_, "scene is finalised");
+  for (const SurfacePolygon& p : object.body_polygons()) {
+    DROPD_ASSERT(p.material >= 0 && static_cast<std::size_t>(p.material) < images_.size(),
+                 "polygon material must be a registered texture");
+  }
+  movers_.push_back(std::move(object));
+}
+
 void Scene::AddInstance(const SceneInstance& info) {
   if (info.id == 0) throw ConfigError("sim.instances", "instance id 0 is reserved for background");
   for (const SceneInstance& existing : instances_) {
@@ -55,6 +64,16 @@ void Scene::AddInstance(const SceneInstance& info) {
     }
   }
   instances_.push_back(info);
+}
+
+void Scene::SetInstanceClass(std::uint16_t id, int coco_class) {
+  for (SceneInstance& instance : instances_) {
+    if (instance.id == id) {
+      instance.coco_class = coco_class;
+      return;
+    }
+  }
+  throw ConfigError("sim.instances", "no instance " + std::to_string(id));
 }
 
 void Scene::Finalize() {
@@ -68,6 +87,10 @@ void Scene::Finalize() {
   }
   for (const WalkingPerson& person : people_) {
     for (int material : person.materials().limb) uses[material] += 2;
+  }
+  // A mover's faces change their orientation to the lights: never bake them.
+  for (const MovingObject& mover : movers_) {
+    for (const SurfacePolygon& p : mover.body_polygons()) uses[p.material] += 2;
   }
   prelit_.assign(images_.size(), false);
   textures_.reserve(images_.size());
@@ -86,6 +109,7 @@ void Scene::Finalize() {
 
 void Scene::AppendDynamicPolygons(double t, std::vector<SurfacePolygon>* out) const {
   for (const WalkingPerson& person : people_) person.AppendPolygons(t, out);
+  for (const MovingObject& mover : movers_) mover.AppendPolygons(t, out);
 }
 
 }  // namespace dropd::sim

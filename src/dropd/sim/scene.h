@@ -14,6 +14,7 @@
 
 #include "dropd/core/types.h"
 #include "dropd/sim/lighting.h"
+#include "dropd/sim/moving_object.h"
 #include "dropd/sim/surface_polygon.h"
 #include "dropd/sim/texture.h"
 #include "dropd/sim/walking_person.h"
@@ -41,8 +42,12 @@ class Scene {
   // One culling unit; its bounding sphere is computed from the polygons.
   void AddObject(const std::vector<SurfacePolygon>& polygons);
   void AddPerson(WalkingPerson person);
+  // A rigid mover (crate, door, chair); its materials are lit per frame, never baked.
+  void AddMovingObject(MovingObject object);
   // Throws ConfigError for a duplicate or zero id.
   void AddInstance(const SceneInstance& info);
+  // Changes a registered instance's class (a person a segmenter misses); ConfigError if unknown.
+  void SetInstanceClass(std::uint16_t id, int coco_class);
   void SetLighting(const Lighting& lighting) { lighting_ = lighting; }
   // Bakes lighting and builds the textures; further Add* calls are programmer errors.
   void Finalize();
@@ -55,10 +60,11 @@ class Scene {
   const std::vector<SurfacePolygon>& static_polygons() const { return static_polygons_; }
   const std::vector<StaticObject>& objects() const { return objects_; }
   const std::vector<WalkingPerson>& people() const { return people_; }
+  const std::vector<MovingObject>& movers() const { return movers_; }
   const std::vector<SceneInstance>& instances() const { return instances_; }
   const Lighting& lighting() const { return lighting_; }
 
-  // Polygons of every person at time t (seconds since the start of the sequence).
+  // Polygons of every person and moving object at time t (seconds since the start of the sequence).
   void AppendDynamicPolygons(double t, std::vector<SurfacePolygon>* out) const;
 
  private:
@@ -69,6 +75,7 @@ class Scene {
   std::vector<SurfacePolygon> static_polygons_;
   std::vector<StaticObject> objects_;
   std::vector<WalkingPerson> people_;
+  std::vector<MovingObject> movers_;
   std::vector<SceneInstance> instances_;
   Lighting lighting_;
   bool finalized_ = false;

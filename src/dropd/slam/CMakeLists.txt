@@ -28,6 +28,7 @@ dropd_add_layer(slam
     map_point.cc
     map_serializer.cc
     matcher_options.cc
+    motion_consistency_check.cc
     nearest_descriptor.cc
     place_verifier.cc
     pose_optimizer.cc

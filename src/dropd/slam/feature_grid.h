@@ -19,6 +19,7 @@ class FeatureGrid {
   // Indices of points within `radius` (Chebyshev box, then Euclidean check) of (x, y).
   std::vector<int> Query(const AlignedVector<Vec2d>& points, double x, double y,
                          double radius) const;
+  double cell_size() const { return cell_size_; }
 
  private:
   double min_x_ = 0.0;

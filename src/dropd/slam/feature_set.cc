@@ -20,7 +20,7 @@ std::shared_ptr<const FeatureSet> FeatureSet::FromFeatureFrame(const frontend::F
     const Vec2d raw(kp.pt.x, kp.pt.y);
     set->raw_keypoints.push_back(raw);
     set->keypoints.push_back(frame.undistorted.size() == n ? frame.undistorted[i]
-                                                            : camera.UndistortPixel(raw));
+                                                           : camera.UndistortPixel(raw));
     set->levels.push_back(std::clamp(kp.octave, 0, num_levels - 1));
     set->angles.push_back(kp.angle);
     cv::Vec3b color(128, 128, 128);
@@ -35,6 +35,22 @@ std::shared_ptr<const FeatureSet> FeatureSet::FromFeatureFrame(const frontend::F
   set->depths = frame.depths.size() == n ? frame.depths : std::vector<double>(n, 0.0);
   set->descriptors.resize(n);
   set->grid = FeatureGrid(set->keypoints, camera.width(), camera.height(), grid_cell_px);
+  return set;
+}
+
+std::shared_ptr<const FeatureSet> FeatureSet::Subset(const std::vector<int>& keep, int width,
+                                                     int height) const {
+  auto set = std::make_shared<FeatureSet>();
+  for (int i : keep) {
+    set->keypoints.push_back(keypoints[i]);
+    set->raw_keypoints.push_back(raw_keypoints[i]);
+    set->levels.push_back(levels[i]);
+    set->angles.push_back(angles[i]);
+    set->descriptors.push_back(descriptors[i]);
+    set->depths.push_back(depths[i]);
+    set->colors.push_back(colors[i]);
+  }
+  set->grid = FeatureGrid(set->keypoints, width, height, grid.cell_size());
   return set;
 }
 

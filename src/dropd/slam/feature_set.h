@@ -36,6 +36,9 @@ struct FeatureSet {
   static std::shared_ptr<const FeatureSet> FromFeatureFrame(const frontend::FeatureFrame& frame,
                                                             const PinholeCamera& camera,
                                                             int num_levels, double grid_cell_px);
+  // The features at `keep` (indices into this set, in order), with a grid of the same cell size.
+  std::shared_ptr<const FeatureSet> Subset(const std::vector<int>& keep, int width,
+                                           int height) const;
 };
 
 }  // namespace dropd::slam

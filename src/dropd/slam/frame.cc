@@ -9,6 +9,7 @@ Frame::Frame(std::size_t frame_id, Timestamp stamp, std::shared_ptr<const Featur
   depths = features->depths;
   map_points.assign(features->size(), nullptr);
   outliers.assign(features->size(), false);
+  dynamic.assign(features->size(), false);
 }
 
 void Frame::ClearMatches() {

@@ -21,10 +21,11 @@ struct Frame {
   std::size_t id = 0;
   Timestamp timestamp = 0.0;
   std::shared_ptr<const FeatureSet> features;
-  std::vector<double> depths;          // measured depth x current scale correction
-  std::vector<double> depth_sigmas;    // their sigma_d (noise model x reliability), 0 = none
-  std::vector<MapPoint*> map_points;   // matches, nullptr = none
-  std::vector<bool> outliers;          // set by pose optimisation
+  std::vector<double> depths;         // measured depth x current scale correction
+  std::vector<double> depth_sigmas;   // their sigma_d (noise model x reliability), 0 = none
+  std::vector<MapPoint*> map_points;  // matches, nullptr = none
+  std::vector<bool> outliers;         // set by pose optimisation
+  std::vector<bool> dynamic;          // flagged by the motion consistency check: never mapped
   Rigid3d T_cam_world;
   bool has_pose = false;
   KeyFrame* reference_keyframe = nullptr;

@@ -37,6 +37,7 @@ void TrackerOptions::Check() const {
   pose.Check();
   depth_scale.Check();
   depth_reliability.Check();
+  motion_check.Check();
 }
 
 Tracker::Tracker(const TrackerOptions& options, Map* map, const PinholeCamera& camera,
@@ -55,6 +56,7 @@ Tracker::Tracker(const TrackerOptions& options, Map* map, const PinholeCamera& c
       depth_scale_(options.depth_scale),
       reliability_(options.depth_reliability, camera.width(), camera.height(),
                    depth_noise.options().predicted_relative) {
+  if (options_.motion_check.enabled) motion_check_.emplace(options_.motion_check, camera, pyramid);
   std::lock_guard lock(map_->mutex());
   if (map_->NumKeyFrames() > 0) {
     // A loaded map: the first frames have to be relocalised in it.
@@ -72,6 +74,7 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
   ApplyDepthScale(frame, depth_scale_.Prediction());
   AssignDepthSigmas(frame);
   TrackingResult result;
+  last_check_ = MotionCheckResult{};
   result.frame_index = frame_index;
   result.timestamp = timestamp;
 
@@ -138,6 +141,9 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
   result.matches = frame.NumMatches();
   result.depth_scale = depth_scale_.Prediction();
   result.depth_sigma_factor = reliability_.FrameFactor();
+  result.dropped_geometry = last_check_.flagged;
+  result.culled_dynamic_points = last_check_.culled_points;
+  if (last_check_.flagged > 0) result.dropped_by_geometry = frame.dynamic;
   if (frame.has_pose) {
     result.T_world_cam = frame.T_cam_world.Inverse();
     last_known_T_cam_world_ = frame.T_cam_world;
@@ -191,6 +197,7 @@ bool Tracker::TrackMotionModel(Frame& frame) {
     matches = projection_matcher_.MatchFromLastFrame(frame, last_frame_, 2.0 * options_.motion_radius_factor);
   }
   if (matches < options_.min_motion_matches) return false;
+  if (motion_check_) motion_check_->Prefilter(&frame);
   return OptimizePose(frame) >= options_.min_motion_inliers;
 }
 
@@ -199,6 +206,7 @@ bool Tracker::TrackReferenceKeyFrame(Frame& frame) {
   const int matches = descriptor_matcher_.MatchKeyFrameToFrame(*reference_keyframe_, frame);
   if (matches < options_.min_reference_matches) return false;
   frame.T_cam_world = last_frame_.has_pose ? last_frame_.T_cam_world : reference_keyframe_->T_cam_world();
+  if (motion_check_) motion_check_->Prefilter(&frame);
   return OptimizePose(frame) >= options_.min_reference_inliers;
 }
 
@@ -238,6 +246,11 @@ int Tracker::TrackLocalMap(Frame& frame) {
   UpdateLocalKeyFrames(frame);
   UpdateLocalPoints(frame);
   MatchLocalPoints(frame);
+  if (motion_check_ && !options_.localization_only) {
+    // Robust pose first, then the movers' keypoints leave before the pose is refined.
+    last_check_ = motion_check_->Apply(&frame, map_);
+    if (last_check_.applied) frame.T_cam_world = *last_check_.T_cam_world;
+  }
   const int inliers = OptimizePose(frame);
   if (!options_.localization_only) {
     for (MapPoint* mp : frame.map_points) {
@@ -344,18 +357,46 @@ bool Tracker::NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle)
   return (timeout || idle_ok || weak) && informative;
 }
 
+std::shared_ptr<const FeatureSet> Tracker::KeyFrameFeatures(const Frame& frame,
+                                                             std::vector<int>* index) const {
+  index->assign(frame.size(), -1);
+  std::vector<int> keep;
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    if (frame.dynamic.empty() || !frame.dynamic[i]) {
+      (*index)[i] = static_cast<int>(keep.size());
+      keep.push_back(static_cast<int>(i));
+    }
+  }
+  if (keep.size() == frame.size()) return frame.features;
+  return frame.features->Subset(keep, camera_.width(), camera_.height());
+}
+
 KeyFrame* Tracker::CreateKeyFrame(Frame& frame) {
   const int component = reference_keyframe_ ? reference_keyframe_->component() : component_;
-  KeyFrame* kf = map_->CreateKeyFrame(frame.id, frame.timestamp, frame.features, frame.depths,
-                                      frame.T_cam_world, component);
-  kf->SetDepthSigmas(frame.depth_sigmas);
+  // Flagged keypoints never enter the map: the keyframe does not hold them at all, so neither
+  // triangulation nor fusion can make points of them later.
+  std::vector<int> kf_index;
+  std::shared_ptr<const FeatureSet> features = KeyFrameFeatures(frame, &kf_index);
+  std::vector<double> depths, sigmas;
   for (std::size_t i = 0; i < frame.size(); ++i) {
-    if (frame.map_points[i] != nullptr) kf->AddMapPoint(static_cast<int>(i), frame.map_points[i]);
+    if (kf_index[i] < 0) continue;
+    depths.push_back(frame.depths[i]);
+    if (!frame.depth_sigmas.empty()) sigmas.push_back(frame.depth_sigmas[i]);
+  }
+  KeyFrame* kf = map_->CreateKeyFrame(frame.id, frame.timestamp, features, depths,
+                                      frame.T_cam_world, component);
+  kf->SetDepthSigmas(sigmas);
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    if (frame.map_points[i] != nullptr && kf_index[i] >= 0) {
+      kf->AddMapPoint(kf_index[i], frame.map_points[i]);
+    }
   }
   // New points from depth: all close ones, and at least the N nearest.
   std::vector<std::pair<double, int>> by_depth;
   for (std::size_t i = 0; i < frame.size(); ++i) {
-    if (frame.depths[i] > 0.0) by_depth.emplace_back(frame.depths[i], static_cast<int>(i));
+    if (frame.depths[i] > 0.0 && kf_index[i] >= 0) {
+      by_depth.emplace_back(frame.depths[i], static_cast<int>(i));
+    }
   }
   std::sort(by_depth.begin(), by_depth.end());
   const Rigid3d T_world_cam = frame.T_cam_world.Inverse();
@@ -367,8 +408,8 @@ KeyFrame* Tracker::CreateKeyFrame(Frame& frame) {
     if (frame.map_points[i] != nullptr) continue;
     MapPoint* mp = map_->CreateMapPoint(T_world_cam * frame.PointInCamera(i, camera_), kf,
                                         frame.features->colors[i]);
-    mp->AddObservation(kf, i);
-    kf->AddMapPoint(i, mp);
+    mp->AddObservation(kf, kf_index[i]);
+    kf->AddMapPoint(kf_index[i], mp);
     mp->ComputeDistinctiveDescriptor();
     mp->UpdateNormalAndDepth(pyramid_);
     frame.map_points[i] = mp;

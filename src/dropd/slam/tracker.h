@@ -20,6 +20,7 @@
 #include "dropd/slam/descriptor_matcher.h"
 #include "dropd/slam/frame.h"
 #include "dropd/slam/map.h"
+#include "dropd/slam/motion_consistency_check.h"
 #include "dropd/slam/pose_optimizer.h"
 #include "dropd/slam/projection_matcher.h"
 #include "dropd/slam/tracker_options.h"
@@ -78,6 +79,10 @@ class Tracker {
   double PointPixelVariance(const MapPoint& mp, const Frame& frame) const;
   bool NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle) const;
   KeyFrame* CreateKeyFrame(Frame& frame);
+  // The keyframe's features: the frame's, less the keypoints the motion check flagged; `index`
+  // maps frame keypoints to keyframe keypoints (-1 = dropped).
+  std::shared_ptr<const FeatureSet> KeyFrameFeatures(const Frame& frame,
+                                                     std::vector<int>* index) const;
   void Record(const Frame& frame, TrackingState state);
   // After loop closure / global BA moved the map, re-express the last frame in the new map frame.
   void ResyncWithMap();
@@ -94,6 +99,8 @@ class Tracker {
   DepthScaleEstimator depth_scale_;
   DepthReliabilityEstimator reliability_;
   Relocalizer relocalizer_;
+  std::optional<MotionConsistencyCheck> motion_check_;  // slam.motion_check.enabled
+  MotionCheckResult last_check_;                        // of the frame being tracked
 
   TrackingState state_ = TrackingState::kNotInitialized;
   Frame last_frame_;
@@ -106,7 +113,7 @@ class Tracker {
   std::vector<TrajectoryRecord> records_;
   int seen_map_change_ = 0;
   int consecutive_lost_ = 0;
-  int component_ = 0;                 // map component new keyframes join
+  int component_ = 0;                              // map component new keyframes join
   std::optional<Rigid3d> last_known_T_cam_world_;  // where a new map starts
 };
 

@@ -5,6 +5,7 @@
 
 #include "dropd/slam/depth_reliability_estimator.h"
 #include "dropd/slam/depth_scale_estimator.h"
+#include "dropd/slam/motion_consistency_check.h"
 #include "dropd/slam/pose_optimizer.h"
 
 namespace dropd::slam {
@@ -44,6 +45,7 @@ struct TrackerOptions {
   PoseOptimizerOptions pose;
   DepthScaleOptions depth_scale;
   DepthReliabilityOptions depth_reliability;
+  MotionConsistencyOptions motion_check;  // off by default (docs/results.md has the measurements)
 
   void Check() const;
 };

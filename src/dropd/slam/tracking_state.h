@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "dropd/core/rigid3d.h"
 
@@ -23,11 +24,15 @@ struct TrackingResult {
   std::optional<Rigid3d> T_world_cam;
   int matches = 0;
   int inliers = 0;
-  double depth_scale = 1.0;     // factor applied to this frame's depths
+  double depth_scale = 1.0;         // factor applied to this frame's depths
   double depth_sigma_factor = 1.0;  // online reliability: sigma_d / nominal, frame-wide
-  std::string method;           // "init", "motion_model", "reference_keyframe", "relocalisation"
+  std::string method;  // "init", "motion_model", "reference_keyframe", "relocalisation"
   KeyFrame* new_keyframe = nullptr;
   double tracking_ms = 0.0;
+  // Motion consistency check (slam.motion_check): keypoints dropped by geometry, map points culled.
+  int dropped_geometry = 0;
+  int culled_dynamic_points = 0;
+  std::vector<bool> dropped_by_geometry;  // per keypoint of the frame; empty when none was
 
   bool tracked() const { return state == TrackingState::kOk || state == TrackingState::kWeak; }
 };

@@ -1,4 +1,4 @@
-#include "dropd/app/perception_config.h"
+#include "dropd/system/perception_config.h"
 
 #include <algorithm>
 #include <vector>
@@ -6,7 +6,7 @@
 #include "dropd/core/errors.h"
 #include "dropd/core/option_limits.h"
 
-namespace dropd::app {
+namespace dropd {
 namespace {
 
 void ReadNormalization(const YamlReader& y, perception::ImageNormalization* n) {
@@ -70,6 +70,10 @@ void ReadKeypoints(const YamlReader& y, RunConfig* c) {
   y.Read("keypoints.orb.scale_factor", &k.orb.scale_factor);
   y.Read("keypoints.orb.fast_threshold", &k.orb.fast_threshold);
   y.Read("keypoints.orb.min_fast_threshold", &k.orb.min_fast_threshold);
+  y.Read("keypoints.selection.mode", &k.selection.mode);
+  // Checked at load so a bad value names its key before any model loads (flags are checked again
+  // when the detector is made).
+  k.Check();
 }
 
 void ReadSegmentation(const YamlReader& y, RunConfig* c) {
@@ -93,6 +97,8 @@ void ReadSegmentation(const YamlReader& y, RunConfig* c) {
   y.Read("masking.dynamic_classes", &m.dynamic_classes);
   y.Read("masking.dilation_radius_px", &m.dilation_radius_px);
   y.Read("masking.min_score", &m.min_score);
+  // At load time, so `dropd run` rejects a bad class name before any model is loaded.
+  m.Check();
 }
 
 void ReadFrontend(const YamlReader& y, RunConfig* c) {
@@ -120,4 +126,4 @@ void ReadPerceptionOptions(const YamlReader& yaml, RunConfig* config) {
   ReadFrontend(yaml, config);
 }
 
-}  // namespace dropd::app
+}  // namespace dropd

@@ -1,16 +1,16 @@
-#include "dropd/app/run_config.h"
+#include "dropd/system/run_config.h"
 
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
 
-#include "dropd/app/perception_config.h"
-#include "dropd/app/slam_config.h"
+#include "dropd/system/perception_config.h"
+#include "dropd/system/slam_config.h"
 #include "dropd/io/camera_config.h"
 #include "dropd/sim/depth_error_model.h"
 #include "dropd/slam/depth_scale_estimator.h"
 
-namespace dropd::app {
+namespace dropd {
 namespace {
 
 void ReadRunBlock(const YamlReader& y, RunConfig* c) {
@@ -85,7 +85,10 @@ nlohmann::json RunConfigToJson(const RunConfig& c) {
     j["depth"]["d_max"] = c.depth.range->d_max;
     j["depth"]["range_mode"] = c.depth.range->mode;
   }
-  j["keypoints"] = {{"detector", c.keypoints.detector}, {"budget", c.keypoints.budget}};
+  j["keypoints"] = {{"detector", c.keypoints.detector},
+                    {"budget", c.keypoints.budget},
+                    {"keynet_nms_size", c.keypoints.keynet.nms_size},
+                    {"selection", c.keypoints.selection.mode}};
   j["segmentation"] = {{"model", c.segmentation.model}};
   j["masking"] = {{"dynamic_classes", c.masking.dynamic_classes},
                   {"dilation_radius_px", c.masking.dilation_radius_px}};
@@ -113,4 +116,4 @@ void LogRunConfig(const RunConfig& config) {
   for (const auto& [section, value] : j.items()) spdlog::info("config {}: {}", section, value.dump());
 }
 
-}  // namespace dropd::app
+}  // namespace dropd

@@ -1,10 +1,10 @@
-#include "dropd/app/slam_config.h"
+#include "dropd/system/slam_config.h"
 
 #include "dropd/slam/depth_prior_preset.h"
 
 #include <string>
 
-namespace dropd::app {
+namespace dropd {
 namespace {
 
 void ReadTracking(const YamlReader& y, slam::TrackerOptions* t) {
@@ -123,6 +123,24 @@ void ReadDepthNoise(const YamlReader& y, slam::DepthNoiseOptions* n,
   y.Read(q + "max_factor", &r->max_factor);
 }
 
+void ReadMotionCheck(const YamlReader& y, slam::MotionConsistencyOptions* m) {
+  const std::string p = "slam.motion_check.";
+  y.Read(p + "enabled", &m->enabled);
+  y.Read(p + "ransac_iterations", &m->ransac_iterations);
+  y.Read(p + "ransac_threshold_px", &m->ransac_threshold_px);
+  y.Read(p + "inconsistent_px", &m->inconsistent_px);
+  y.Read(p + "weight_cap", &m->weight_cap);
+  y.Read(p + "cell_px", &m->cell_px);
+  y.Read(p + "min_cell_votes", &m->min_cell_votes);
+  y.Read(p + "cell_inconsistent_ratio", &m->cell_inconsistent_ratio);
+  y.Read(p + "min_static_support", &m->min_static_support);
+  y.Read(p + "max_flagged_fraction", &m->max_flagged_fraction);
+  y.Read(p + "cull_strikes", &m->cull_strikes);
+  y.Read(p + "min_mode_ratio", &m->min_mode_ratio);
+  y.Read(p + "cell_score_cap", &m->cell_score_cap);
+  y.Read(p + "prior_margin", &m->prior_margin);
+}
+
 void ReadPlaceRecognition(const YamlReader& y, slam::SystemOptions* s) {
   y.Read("slam.relocalisation", &s->relocalisation);
   y.Read("slam.relocaliser.max_candidates", &s->relocaliser.max_candidates);
@@ -176,8 +194,9 @@ void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options) {
   ReadMatcher(yaml, &options->matcher);
   ReadDepthNoise(yaml, &options->depth_noise, &options->tracking.depth_reliability);
   ReadPlaceRecognition(yaml, options);
+  ReadMotionCheck(yaml, &options->tracking.motion_check);
   yaml.Read("slam.tracking.new_map_after_lost_frames", &options->tracking.new_map_after_lost_frames);
   options->Check();
 }
 
-}  // namespace dropd::app
+}  // namespace dropd

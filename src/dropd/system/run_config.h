@@ -21,7 +21,7 @@
 #include "dropd/perception/perception_factory.h"
 #include "dropd/slam/system_options.h"
 
-namespace dropd::app {
+namespace dropd {
 
 struct RunConfig {
   std::string dataset;                     // a TUM folder, image folder, video or camera index
@@ -61,4 +61,4 @@ RunConfig LoadRunConfig(const std::string& path);
 nlohmann::json RunConfigToJson(const RunConfig& config);
 void LogRunConfig(const RunConfig& config);
 
-}  // namespace dropd::app
+}  // namespace dropd

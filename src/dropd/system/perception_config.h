@@ -3,11 +3,11 @@
 // Reads the perception and front-end blocks of a run config: `depth`, `keypoints`,
 // `segmentation`, `masking` and `frontend` (docs/configuration.md).
 
-#include "dropd/app/run_config.h"
+#include "dropd/system/run_config.h"
 #include "dropd/core/yaml_reader.h"
 
-namespace dropd::app {
+namespace dropd {
 
 void ReadPerceptionOptions(const YamlReader& yaml, RunConfig* config);
 
-}  // namespace dropd::app
+}  // namespace dropd

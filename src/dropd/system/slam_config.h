@@ -8,8 +8,8 @@
 #include "dropd/slam/relocalizer.h"
 #include "dropd/slam/system_options.h"
 
-namespace dropd::app {
+namespace dropd {
 
 void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options);
 
-}  // namespace dropd::app
+}  // namespace dropd

@@ -1,0 +1,346 @@
+#include "dropd/slam/motion_consistency_check.h"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include <algorithm>
+#include <random>
+
+#include <spdlog/spdlog.h>
+
+#include "dropd/core/errors.h"
+#include "dropd/slam/map_point.h"
+
+namespace dropd::slam {
+namespace {
+
+constexpr int kSampleSize = 3;      // P3P
+constexpr double kMinDepth = 1e-6;  // a hypothesis puts the point in front of the camera
+constexpr int kMaxCellPx = 1024;
+constexpr int kMinRefinePoints = 6;  // iterative PnP needs a few more than the minimal sample
+
+cv::Mat CameraMatrix(const PinholeCamera& c) {
+  return (cv::Mat_<double>(3, 3) << c.fx(), 0.0, c.cx(), 0.0, c.fy(), c.cy(), 0.0, 0.0, 1.0);
+}
+
+std::optional<Rigid3d> FromRodrigues(const cv::Mat& rvec, const cv::Mat& tvec) {
+  cv::Mat R;
+  cv::Rodrigues(rvec, R);
+  Mat3d Re;
+  Vec3d te;
+  cv::cv2eigen(R, Re);
+  cv::cv2eigen(tvec, te);
+  if (!Re.allFinite() || !te.allFinite()) return std::nullopt;
+  return Rigid3d(Re, te);
+}
+
+}  // namespace
+
+void MotionConsistencyOptions::Check() const {
+  const auto positive = [](double v) { return v > 0.0; };
+  if (ransac_iterations < 1)
+    throw ConfigError("slam.motion_check.ransac_iterations", "must be >= 1");
+  if (!positive(ransac_threshold_px)) {
+    throw ConfigError("slam.motion_check.ransac_threshold_px", "must be positive");
+  }
+  if (!(inconsistent_px >= ransac_threshold_px)) {
+    throw ConfigError("slam.motion_check.inconsistent_px", "must be >= ransac_threshold_px");
+  }
+  if (weight_cap < 1) throw ConfigError("slam.motion_check.weight_cap", "must be >= 1");
+  if (cell_px < 4 || cell_px > kMaxCellPx) {
+    throw ConfigError("slam.motion_check.cell_px", "must be in [4, 1024]");
+  }
+  if (min_cell_votes < 1) throw ConfigError("slam.motion_check.min_cell_votes", "must be >= 1");
+  if (!(cell_inconsistent_ratio > 0.0 && cell_inconsistent_ratio <= 1.0)) {
+    throw ConfigError("slam.motion_check.cell_inconsistent_ratio", "must be in (0, 1]");
+  }
+  if (min_static_support < kSampleSize) {
+    throw ConfigError("slam.motion_check.min_static_support", "must be >= 3");
+  }
+  if (!(max_flagged_fraction > 0.0 && max_flagged_fraction < 1.0)) {
+    throw ConfigError("slam.motion_check.max_flagged_fraction", "must be in (0, 1)");
+  }
+  if (cull_strikes < 1) throw ConfigError("slam.motion_check.cull_strikes", "must be >= 1");
+  if (!(cell_score_cap > 0.0))
+    throw ConfigError("slam.motion_check.cell_score_cap", "must be positive");
+  if (!(prior_margin >= 1.0)) throw ConfigError("slam.motion_check.prior_margin", "must be >= 1");
+  if (!(min_mode_ratio >= 1.0))
+    throw ConfigError("slam.motion_check.min_mode_ratio", "must be >= 1");
+}
+
+MotionConsistencyCheck::MotionConsistencyCheck(const MotionConsistencyOptions& options,
+                                               const PinholeCamera& camera,
+                                               const ScalePyramid& pyramid)
+    : options_(options), camera_(camera), pyramid_(pyramid) {
+  options_.Check();
+  cols_ = (camera_.width() + options_.cell_px - 1) / options_.cell_px;
+  rows_ = (camera_.height() + options_.cell_px - 1) / options_.cell_px;
+  previous_dynamic_.assign(static_cast<std::size_t>(cols_ * rows_), 0);
+}
+
+std::vector<MotionConsistencyCheck::Match> MotionConsistencyCheck::CollectMatches(
+    const Frame& frame) const {
+  std::vector<Match> matches;
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    MapPoint* mp = frame.map_points[i];
+    if (mp == nullptr || mp->IsBad()) continue;
+    const double w = std::min(mp->NumObservations(), options_.weight_cap);
+    matches.push_back({static_cast<int>(i), mp, std::max(1.0, w)});
+  }
+  return matches;
+}
+
+double MotionConsistencyCheck::Residual(const Frame& frame, const Match& match,
+                                        const Rigid3d& T) const {
+  const Vec3d p = T * match.point->position();
+  if (p.z() <= kMinDepth) return std::numeric_limits<double>::infinity();
+  const Vec2d e = camera_.ProjectUndistorted(p) - frame.features->keypoints[match.index];
+  return e.norm() / pyramid_.scale[frame.features->levels[match.index]];
+}
+
+double MotionConsistencyCheck::Score(const Frame& frame, const std::vector<Match>& matches,
+                                     const Rigid3d& T) const {
+  // Per-cell sums, capped: a textured mover near the camera holds many keypoints in few cells, the
+  // static scene spans the image.
+  std::vector<double> cells(static_cast<std::size_t>(cols_ * rows_), 0.0);
+  for (const Match& m : matches) {
+    if (Residual(frame, m, T) <= options_.ransac_threshold_px) {
+      cells[CellOf(frame.features->keypoints[m.index])] += m.weight;
+    }
+  }
+  double score = 0.0;
+  for (double c : cells) score += std::min(c, options_.cell_score_cap);
+  return score;
+}
+
+std::optional<MotionConsistencyCheck::Hypothesis> MotionConsistencyCheck::BestHypothesis(
+    const Frame& frame, const std::vector<Match>& matches,
+    const std::optional<Rigid3d>& prior) const {
+  if (matches.size() < static_cast<std::size_t>(kSampleSize)) return std::nullopt;
+  std::mt19937 rng(static_cast<std::uint32_t>(options_.seed + frame.id));
+  std::uniform_int_distribution<std::size_t> pick(0, matches.size() - 1);
+  std::optional<Hypothesis> best;
+  const cv::Mat K = CameraMatrix(camera_);
+  cv::Mat object(kSampleSize, 3, CV_64F), image(kSampleSize, 2, CV_64F);
+  for (int it = 0; it < options_.ransac_iterations; ++it) {
+    for (int k = 0; k < kSampleSize; ++k) {
+      const Match& m = matches[pick(rng)];
+      const Vec3d& X = m.point->position();
+      const Vec2d& u = frame.features->keypoints[m.index];
+      for (int c = 0; c < 3; ++c) object.at<double>(k, c) = X[c];
+      image.at<double>(k, 0) = u.x();
+      image.at<double>(k, 1) = u.y();
+    }
+    std::vector<cv::Mat> rvecs, tvecs;
+    if (cv::solveP3P(object, image, K, cv::noArray(), rvecs, tvecs, cv::SOLVEPNP_AP3P) <= 0) {
+      continue;
+    }
+    for (std::size_t s = 0; s < rvecs.size(); ++s) {
+      const std::optional<Rigid3d> T = FromRodrigues(rvecs[s], tvecs[s]);
+      if (!T) continue;
+      const double score = Score(frame, matches, *T);
+      if (!best || score > best->score) best = Hypothesis{*T, score};
+    }
+  }
+  // A near mover in front of a far background can be explained by a camera motion that keeps the
+  // background within the threshold (little parallax): the predicted pose keeps the benefit of
+  // the doubt unless a hypothesis explains clearly more.
+  if (prior) {
+    const double prior_score = Score(frame, matches, *prior);
+    if (!best || best->score < options_.prior_margin * prior_score) {
+      best = Hypothesis{*prior, prior_score};
+    }
+  }
+  return best;
+}
+
+Rigid3d MotionConsistencyCheck::Refine(const Frame& frame, const std::vector<Match>& matches,
+                                       const Rigid3d& T) const {
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  for (const Match& m : matches) {
+    if (Residual(frame, m, T) > options_.ransac_threshold_px) continue;
+    const Vec3d& X = m.point->position();
+    const Vec2d& u = frame.features->keypoints[m.index];
+    object.emplace_back(X.x(), X.y(), X.z());
+    image.emplace_back(u.x(), u.y());
+  }
+  if (object.size() < static_cast<std::size_t>(kMinRefinePoints)) return T;
+  cv::Mat rvec, tvec;
+  const Mat3d R = T.rotation().toRotationMatrix();
+  cv::Mat Rcv;
+  cv::eigen2cv(R, Rcv);
+  cv::Rodrigues(Rcv, rvec);
+  cv::eigen2cv(Vec3d(T.translation()), tvec);
+  if (!cv::solvePnP(object, image, CameraMatrix(camera_), cv::noArray(), rvec, tvec,
+                    /*useExtrinsicGuess=*/true, cv::SOLVEPNP_ITERATIVE)) {
+    return T;
+  }
+  const std::optional<Rigid3d> refined = FromRodrigues(rvec, tvec);
+  // Keep the refinement only if it does not lose consensus.
+  if (refined && Score(frame, matches, *refined) >= Score(frame, matches, T)) return *refined;
+  return T;
+}
+
+bool MotionConsistencyCheck::Unambiguous(const Frame& frame, const std::vector<Match>& matches,
+                                         const std::vector<bool>& bad, const Rigid3d& T) const {
+  std::vector<Match> rest;
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    if (bad[k]) rest.push_back(matches[k]);
+  }
+  const std::optional<Hypothesis> other = BestHypothesis(frame, rest, std::nullopt);
+  if (!other) return true;
+  if (spdlog::should_log(spdlog::level::debug)) {
+    spdlog::debug("frame {}: motion check consensus {:.0f}, next motion {:.0f} ({} matches left)",
+                  frame.id, Score(frame, matches, T), other->score, rest.size());
+  }
+  return Score(frame, matches, T) >= options_.min_mode_ratio * other->score;
+}
+
+int MotionConsistencyCheck::CellOf(const Vec2d& pixel) const {
+  const int cx = std::clamp(static_cast<int>(pixel.x() / options_.cell_px), 0, cols_ - 1);
+  const int cy = std::clamp(static_cast<int>(pixel.y() / options_.cell_px), 0, rows_ - 1);
+  return cy * cols_ + cx;
+}
+
+std::vector<std::uint8_t> MotionConsistencyCheck::DynamicCells(
+    const std::vector<int>& consistent, const std::vector<int>& inconsistent) const {
+  const std::size_t n = consistent.size();
+  std::vector<std::uint8_t> seed(n, 0);
+  for (std::size_t c = 0; c < n; ++c) {
+    const int votes = consistent[c] + inconsistent[c];
+    seed[c] = inconsistent[c] >= options_.min_cell_votes &&
+              inconsistent[c] >= options_.cell_inconsistent_ratio * votes;
+  }
+  // Grow into neighbouring cells and last frame's dynamic cells that no consistent match vouches
+  // for: the mover's keypoints that found no map point.
+  std::vector<std::uint8_t> grown = seed;
+  for (int y = 0; y < rows_; ++y) {
+    for (int x = 0; x < cols_; ++x) {
+      const int c = y * cols_ + x;
+      if (grown[c] || consistent[c] > 0) continue;
+      bool near = previous_dynamic_[c] != 0;
+      for (int dy = -1; dy <= 1 && !near; ++dy) {
+        for (int dx = -1; dx <= 1 && !near; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= cols_ || ny >= rows_) continue;
+          near = seed[ny * cols_ + nx] != 0;
+        }
+      }
+      grown[c] = near;
+    }
+  }
+  return grown;
+}
+
+int MotionConsistencyCheck::UpdateStrikes(const std::vector<Match>& matches,
+                                          const std::vector<bool>& bad, Map* map) {
+  int culled = 0;
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    MapPoint* mp = matches[k].point;
+    if (!bad[k]) {
+      const auto it = strikes_.find(mp);
+      if (it != strikes_.end() && --it->second <= 0) strikes_.erase(it);
+      continue;
+    }
+    if (++strikes_[mp] < options_.cull_strikes) continue;
+    strikes_.erase(mp);
+    mp->SetBad();
+    map->EraseMapPoint(mp);
+    ++culled;
+  }
+  return culled;
+}
+
+MotionCheckResult MotionConsistencyCheck::Apply(Frame* frame, Map* map) {
+  MotionCheckResult result = Evaluate(frame, map);
+  // A frame that could not be checked says nothing about where the movers are now.
+  if (!result.applied) std::fill(previous_dynamic_.begin(), previous_dynamic_.end(), 0);
+  return result;
+}
+
+bool MotionConsistencyCheck::Prefilter(Frame* frame) const {
+  const std::vector<Match> matches = CollectMatches(*frame);
+  if (static_cast<int>(matches.size()) < options_.min_static_support) return false;
+  // The caller's prediction (motion model, last pose) competes as a hypothesis.
+  const std::optional<Hypothesis> best = BestHypothesis(*frame, matches, frame->T_cam_world);
+  if (!best) return false;
+  const Rigid3d T = Refine(*frame, matches, best->T_cam_world);
+  std::vector<bool> bad(matches.size(), false);
+  int support = 0;
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    const double r = Residual(*frame, matches[k], T);
+    bad[k] = r > options_.inconsistent_px;
+    support += r <= options_.ransac_threshold_px;
+  }
+  const bool unambiguous = Unambiguous(*frame, matches, bad, T);
+  if (spdlog::should_log(spdlog::level::debug)) {
+    spdlog::debug(
+        "frame {}: motion prefilter {} matches, support {}, score {:.0f} (prior {:.0f}, {:.3f} m "
+        "away), {}",
+        frame->id, matches.size(), support, Score(*frame, matches, T),
+        Score(*frame, matches, frame->T_cam_world),
+        (T.Inverse().translation() - frame->T_cam_world.Inverse().translation()).norm(),
+        unambiguous ? "unambiguous" : "ambiguous");
+  }
+  if (support < options_.min_static_support || !unambiguous) return false;
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    if (bad[k]) frame->map_points[matches[k].index] = nullptr;
+  }
+  frame->T_cam_world = T;
+  frame->has_pose = true;
+  return true;
+}
+
+MotionCheckResult MotionConsistencyCheck::Evaluate(Frame* frame, Map* map) {
+  MotionCheckResult result;
+  if (frame->dynamic.size() != frame->size()) frame->dynamic.assign(frame->size(), false);
+  const std::vector<Match> matches = CollectMatches(*frame);
+  result.evaluated = static_cast<int>(matches.size());
+  if (result.evaluated < options_.min_static_support) return result;
+  const std::optional<Hypothesis> best = BestHypothesis(
+      *frame, matches, frame->has_pose ? std::optional<Rigid3d>(frame->T_cam_world) : std::nullopt);
+  if (!best) return result;
+  result.T_cam_world = Refine(*frame, matches, best->T_cam_world);
+  std::vector<int> consistent(previous_dynamic_.size(), 0), inconsistent(consistent.size(), 0);
+  std::vector<bool> bad(matches.size(), false);
+  int support = 0;
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    const double r = Residual(*frame, matches[k], *result.T_cam_world);
+    const int cell = CellOf(frame->features->keypoints[matches[k].index]);
+    if (r > options_.inconsistent_px) {
+      bad[k] = true;
+      ++inconsistent[cell];
+      ++result.inconsistent;
+    } else {
+      ++consistent[cell];
+      support += r <= options_.ransac_threshold_px;
+    }
+  }
+  if (support < options_.min_static_support) return result;
+  if (!Unambiguous(*frame, matches, bad, *result.T_cam_world)) return result;
+  const std::vector<std::uint8_t> cells = DynamicCells(consistent, inconsistent);
+  std::vector<bool> flag(frame->size(), false);
+  int flagged_matches = 0;
+  for (std::size_t i = 0; i < frame->size(); ++i) {
+    flag[i] = cells[CellOf(frame->features->keypoints[i])] != 0;
+    flagged_matches += flag[i] && frame->map_points[i] != nullptr;
+  }
+  if (flagged_matches > options_.max_flagged_fraction * result.evaluated) return result;
+  result.applied = true;
+  // Isolated inconsistent matches (mismatches, a mover's stray point) leave the frame too.
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    if (bad[k]) frame->map_points[matches[k].index] = nullptr;
+  }
+  previous_dynamic_ = cells;
+  for (std::size_t i = 0; i < frame->size(); ++i) {
+    if (!flag[i]) continue;
+    frame->dynamic[i] = true;
+    frame->map_points[i] = nullptr;
+    ++result.flagged;
+  }
+  result.culled_points = UpdateStrikes(matches, bad, map);
+  return result;
+}
+
+}  // namespace dropd::slam
