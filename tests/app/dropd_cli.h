@@ -2,9 +2,12 @@
 
 // Helpers of the CLI tests: run the built `dropd` binary with captured output, read files back.
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace dropd::testing {
 
@@ -19,6 +22,11 @@ std::string ReadAll(const std::filesystem::path& path);
 // Runs `dropd <args>` (arguments already quoted as needed) with stdout and stderr captured in
 // files of `dir`, which are removed again.
 CliResult RunDropd(const std::string& args, const std::filesystem::path& dir);
+
+// Starts `dropd args...` without waiting, as the leader of a new process group (so a test can
+// signal the group), stdin from /dev/null, stdout/stderr into `dir`/stdout.txt and stderr.txt.
+// Returns the pid, or -1 if it could not be started.
+pid_t SpawnDropd(const std::vector<std::string>& args, const std::filesystem::path& dir);
 
 // DROPD_BINARY_DIR/test_scratch/<suite>.<pid>, created empty: a fixture folder shared by the tests
 // of one suite within a process (ctest runs each test as its own process, in parallel).

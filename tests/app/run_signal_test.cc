@@ -2,10 +2,8 @@
 // and SIGINT to the whole process group (Ctrl-C, `timeout -s INT`) must both finish the current
 // frame, write the trajectory so far and exit with the shell's 128 + signal status.
 
-#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
 #include <sys/wait.h>
 
 #include <chrono>
@@ -19,7 +17,6 @@
 #include "app/dropd_cli.h"
 #include "common/test_env.h"
 
-extern char** environ;
 
 namespace dropd {
 namespace {
@@ -28,36 +25,12 @@ namespace fs = std::filesystem;
 using dropd::testing::Quote;
 using dropd::testing::ReadAll;
 using dropd::testing::RunDropd;
+using dropd::testing::SpawnDropd;
 
 // Long enough that the run is still going when the first periodic flush shows up.
 constexpr int kFrames = 240;
 constexpr auto kStartupLimit = std::chrono::seconds(60);
 constexpr auto kPollInterval = std::chrono::milliseconds(5);
-
-// Starts `dropd args...` as the leader of a new process group, output into `dir`.
-pid_t SpawnDropd(const std::vector<std::string>& args, const fs::path& dir) {
-  std::vector<std::string> argv = {std::string(DROPD_BINARY_DIR) + "/bin/dropd"};
-  argv.insert(argv.end(), args.begin(), args.end());
-  std::vector<char*> raw;
-  for (std::string& a : argv) raw.push_back(a.data());
-  raw.push_back(nullptr);
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, (dir / "stdout.txt").c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&files, STDERR_FILENO, (dir / "stderr.txt").c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attributes, 0);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, raw[0], &files, &attributes, raw.data(), environ);
-  posix_spawn_file_actions_destroy(&files);
-  posix_spawnattr_destroy(&attributes);
-  return rc == 0 ? pid : -1;
-}
 
 bool NonEmpty(const fs::path& path) {
   std::error_code ec;

@@ -1,7 +1,7 @@
 #include "viewer/child_process.h"
 
-#include <fcntl.h>
-#include <spawn.h>
+#include "app/dropd_cli.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,8 +9,6 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
-
-extern char** environ;
 
 namespace dropd::testing {
 namespace {
@@ -21,25 +19,7 @@ constexpr auto kPollInterval = std::chrono::milliseconds(20);
 
 ChildProcess::ChildProcess(const std::vector<std::string>& args, const std::filesystem::path& dir)
     : dir_(dir) {
-  std::vector<std::string> argv = {std::string(DROPD_BINARY_DIR) + "/bin/dropd"};
-  argv.insert(argv.end(), args.begin(), args.end());
-  std::vector<char*> raw;
-  for (std::string& a : argv) raw.push_back(a.data());
-  raw.push_back(nullptr);
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, (dir / "stdout.txt").c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&files, STDERR_FILENO, (dir / "stderr.txt").c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attributes, 0);
-  if (posix_spawn(&pid_, raw[0], &files, &attributes, raw.data(), environ) != 0) pid_ = -1;
-  posix_spawn_file_actions_destroy(&files);
-  posix_spawnattr_destroy(&attributes);
+  pid_ = SpawnDropd(args, dir);
 }
 
 ChildProcess::~ChildProcess() { Kill(); }
