@@ -38,13 +38,6 @@ double RunSe3Ate(const fs::path& sequence, const std::string& masks, const fs::p
   return metrics["ate_se3"]["rmse"].get<double>();
 }
 
-double PathLength(const io::Trajectory& t) {
-  double length = 0.0;
-  for (std::size_t i = 1; i < t.size(); ++i)
-    length += t[i].T_world_cam.DistanceTo(t[i - 1].T_world_cam);
-  return length;
-}
-
 TEST(DynamicMasksRunTest, MasksKeepPredictedDepthRunOnPathWhereUnmaskedAndFrozenFail) {
   const fs::path dir = dropd::testing::ScratchDir();
   const fs::path sequence = dir / "walking";
@@ -54,7 +47,7 @@ TEST(DynamicMasksRunTest, MasksKeepPredictedDepthRunOnPathWhereUnmaskedAndFrozen
       dir);
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   const fs::path groundtruth = sequence / "groundtruth.txt";
-  const double path = PathLength(io::ReadTumTrajectory(groundtruth));
+  const double path = dropd::testing::PathLength(io::ReadTumTrajectory(groundtruth));
   const double masked = RunSe3Ate(sequence, "gt", dir);
   const double unmasked = RunSe3Ate(sequence, "none", dir);
   const double frozen = dropd::testing::FrozenCameraAte(groundtruth);

@@ -40,13 +40,6 @@ double RunSim3Ate(const fs::path& sequence, const std::string& prior, const fs::
   return metrics["ate_sim3"]["rmse"].get<double>();
 }
 
-double PathLength(const io::Trajectory& t) {
-  double length = 0.0;
-  for (std::size_t i = 1; i < t.size(); ++i)
-    length += t[i].T_world_cam.DistanceTo(t[i - 1].T_world_cam);
-  return length;
-}
-
 TEST(StructuredDepthRunTest, DoubtBeatsFixedPriorsAndOdometryWithFastDepthOnPhotoScene) {
   DROPD_REQUIRE_PHOTOS();
   DROPD_REQUIRE_DATA(trajectory, sim::kPhotoDeskTrajectory);
@@ -75,7 +68,7 @@ TEST(StructuredDepthRunTest, DoubtBeatsFixedPriorsAndOdometryWithFastDepthOnPhot
   eval::AteOptions none;
   none.align = eval::AteOptions::kNone;
   const double frozen_ate = eval::ComputeAte(truth, frozen, none).rmse;
-  const double path = PathLength(truth);
+  const double path = dropd::testing::PathLength(truth);
   std::printf(
       "photo_desk %d frames, path %.3f m, sim3 ATE: doubt %.1f mm, fixed %.1f mm, RGB-D odometry "
       "%.1f mm, frozen %.1f mm\n",
