@@ -45,3 +45,7 @@ add_executable(rgbd_odometry_baseline rgbd_odometry_baseline.cc)
 target_link_libraries(rgbd_odometry_baseline PRIVATE dropd::eval dropd::perception dropd::io CLI11::CLI11
                                                      dropd_compile_options)
 set_target_properties(rgbd_odometry_baseline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_executable(backend_variants_bench backend_variants_bench.cc)
+target_link_libraries(backend_variants_bench PRIVATE dropd::app CLI11::CLI11 yaml-cpp dropd_compile_options)
+set_target_properties(backend_variants_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

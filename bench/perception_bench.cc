@@ -33,6 +33,7 @@ struct Args {
   std::string clip;
   std::string models;
   std::string yolo_model;
+  std::vector<int> yolo_size = {0, 0};  // W H; 0 0 = the model's (else rewritten in memory)
   std::string vit_model;
   std::vector<int> vit_size = {518, 518};  // H W
   int threads = 0;
@@ -91,6 +92,8 @@ std::unique_ptr<perception::InstanceSegmenter> MakeSegmenter(const Args& args,
   perception::YoloSegmenterOptions options;
   options.model_path =
       args.yolo_model.empty() ? args.models + "/" + dropd::kYoloSegModel : args.yolo_model;
+  options.input_width = args.yolo_size.at(0);
+  options.input_height = args.yolo_size.at(1);
   return std::make_unique<perception::YoloSegmenter>(options);
 }
 
@@ -118,6 +121,9 @@ void BenchSingle(const Args& args, const std::vector<cv::Mat>& images) {
     name += " " + std::to_string(args.vit_size[0]) + "x" + std::to_string(args.vit_size[1]);
   }
   if (args.module == "yolo" && !args.yolo_model.empty()) name += " (" + args.yolo_model + ")";
+  if (args.module == "yolo" && args.yolo_size[0] > 0) {
+    name += " " + std::to_string(args.yolo_size[0]) + "x" + std::to_string(args.yolo_size[1]);
+  }
   PrintRow(name, timing, load_ms);
   if (!depth) std::printf("  instances per frame: %.2f\n", detections / double(timing.samples + 1));
 }
@@ -168,6 +174,9 @@ int main(int argc, char** argv) {
                  "TUM folder (default $DROPD_DATA/rgbd_dataset_freiburg1_xyz)");
   app.add_option("--models", args.models, "models root (default $DROPD_MODELS)");
   app.add_option("--yolo-model", args.yolo_model, "YOLO-seg ONNX (e.g. a resized copy)");
+  app.add_option("--yolo-size", args.yolo_size,
+                 "YOLO network input W H (the shipped ONNX is rewritten in memory)")
+      ->expected(2);
   app.add_option("--vit-model", args.vit_model, "TorchScript from export_vit_dpt_random.py");
   app.add_option("--vit-size", args.vit_size, "network input H W")->expected(2);
   app.add_option("--threads", args.threads, "cv::setNumThreads / torch threads (0 = default)");

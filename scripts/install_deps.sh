@@ -14,6 +14,7 @@ PACKAGES=(
   python3 python3-torch python3-onnx python3-numpy
   python3-dev pybind11-dev python3-pytest
   chromium libcpp-httplib-dev libjs-three
+  slurm-wlm munge  # `dropd batch --scheduler slurm`: its test starts a one-node cluster
 )
 
 missing=()

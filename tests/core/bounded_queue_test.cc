@@ -41,5 +41,29 @@ TEST(BoundedQueueTest, CloseWakesBlockedConsumerAndRejectsPush) {
   EXPECT_FALSE(q.Push(5));
 }
 
+// Live mode's channel: a full queue of 1 keeps the newest item and counts the replaced ones, a
+// pop empties it again, and a closed queue discards what is pushed (all on one thread: the
+// behaviour is deterministic).
+TEST(BoundedQueueTest, PushDropOldestKeepsTheNewestAndCountsDrops) {
+  BoundedQueue<int> q(1);
+  EXPECT_EQ(q.PushDropOldest(1), 0u);
+  EXPECT_EQ(q.PushDropOldest(2), 1u);
+  EXPECT_EQ(q.PushDropOldest(3), 1u);
+  EXPECT_EQ(q.size(), 1u);
+  EXPECT_EQ(*q.Pop(), 3);
+  EXPECT_EQ(q.PushDropOldest(4), 0u);
+  EXPECT_EQ(*q.TryPop(), 4);
+  q.Close();
+  EXPECT_EQ(q.PushDropOldest(5), 1u);
+  EXPECT_FALSE(q.Pop().has_value());
+}
+
+TEST(BoundedQueueTest, PushDropOldestWakesABlockedConsumer) {
+  BoundedQueue<int> q(1);
+  std::thread consumer([&] { EXPECT_EQ(q.Pop().value_or(-1), 7); });
+  EXPECT_EQ(q.PushDropOldest(7), 0u);  // before or after the consumer waits: it gets 7 either way
+  consumer.join();
+}
+
 }  // namespace
 }  // namespace dropd

@@ -41,8 +41,10 @@ class FakeDepth : public perception::DepthEstimator {
 // One person whose mask is a rectangle.
 class FakeSegmenter : public perception::InstanceSegmenter {
  public:
-  FakeSegmenter(cv::Rect person, bool fail) : person_(person), fail_(fail) {}
+  FakeSegmenter(cv::Rect person, bool fail, int* calls = nullptr)
+      : person_(person), fail_(fail), calls_(calls) {}
   std::vector<Instance> Segment(const io::InputFrame& frame) override {
+    if (calls_ != nullptr) ++*calls_;
     if (fail_) throw std::runtime_error("segmenter exploded");
     Instance person;
     person.class_id = 0;
@@ -63,6 +65,7 @@ class FakeSegmenter : public perception::InstanceSegmenter {
  private:
   cv::Rect person_;
   bool fail_;
+  int* calls_;
 };
 
 // A regular grid of keypoints at integer pixels, level 0, budget respected.
@@ -98,6 +101,9 @@ struct Setup {
   bool depth_fails = false;
   int threads = 0;
   bool orb = false;
+  int segmentation_every = 1;
+  int carried_mask_growth_px = 4;
+  int* segmenter_calls = nullptr;
 };
 
 const cv::Rect kPerson(200, 150, 100, 120);
@@ -106,6 +112,8 @@ std::unique_ptr<Frontend> MakeFrontend(const Setup& s) {
   Frontend::Options options;
   options.num_threads = s.threads;
   options.feature_budget = 2000;
+  options.segmentation_every = s.segmentation_every;
+  options.carried_mask_growth_px = s.carried_mask_growth_px;
   std::unique_ptr<perception::KeypointDetector> detector;
   if (s.orb) {
     detector = std::make_unique<perception::OrbDetector>(perception::OrbDetector::Options{});
@@ -115,7 +123,9 @@ std::unique_ptr<Frontend> MakeFrontend(const Setup& s) {
   auto depth = std::make_unique<FakeDepth>(
       [](int u, int v) { return 1.0f + 0.002f * u + 0.001f * v; }, s.depth_fails);
   std::unique_ptr<perception::InstanceSegmenter> seg;
-  if (s.with_segmenter) seg = std::make_unique<FakeSegmenter>(kPerson, s.segmenter_fails);
+  if (s.with_segmenter) {
+    seg = std::make_unique<FakeSegmenter>(kPerson, s.segmenter_fails, s.segmenter_calls);
+  }
   perception::DynamicMaskFilterOptions mask;
   mask.dilation_radius_px = 15;
   return std::make_unique<Frontend>(Fr1Camera(), std::move(depth), std::move(detector),
@@ -245,6 +255,28 @@ TEST(FrontendTest, RejectsMismatchedImagesAndMissingModules) {
       ConfigError);
   options.feature_budget = 0;
   EXPECT_THROW(options.Check(), ConfigError);
+}
+
+// frontend.segmentation_every: the segmenter runs on frames 0, 3, 6, ...; the frames between get
+// its mask grown by carried_mask_growth_px per frame since, so they remove more keypoints, and a
+// freshly segmented frame removes exactly what the first did.
+TEST(FrontendTest, SegmentationEveryNFramesCarriesAGrowingMask) {
+  int calls = 0;
+  dropd::frontend::Setup setup;
+  setup.segmentation_every = 3;
+  setup.carried_mask_growth_px = 6;
+  setup.segmenter_calls = &calls;
+  auto frontend = MakeFrontend(setup);
+  const io::InputFrame frame = TexturedFrame({640, 480});
+  std::vector<int> removed;
+  for (int i = 0; i < 4; ++i) removed.push_back(frontend->Process(frame).num_removed_dynamic);
+  EXPECT_EQ(calls, 2);
+  EXPECT_GT(removed[1], removed[0]);
+  EXPECT_GT(removed[2], removed[1]);
+  EXPECT_EQ(removed[3], removed[0]);
+  dropd::frontend::Setup bad;
+  bad.segmentation_every = 0;
+  EXPECT_THROW(MakeFrontend(bad), ConfigError);
 }
 
 }  // namespace

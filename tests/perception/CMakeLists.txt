@@ -24,6 +24,8 @@ dropd_add_test_suite(dropd_perception_tests
     yolo_model_family_test.cc
     yolo_segmenter_test.cc
     perception_test_util.cc
+    proto_wire_test.cc
+    yolo_resizer_test.cc
   LIBS
     dropd::perception
     opencv_imgcodecs

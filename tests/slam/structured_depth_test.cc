@@ -49,7 +49,12 @@ double PathLength(const io::Trajectory& t) {
   return length;
 }
 
-Outcome RunStructured(const std::string& preset, bool point_uncertainty = false) {
+struct Setting {
+  bool point_uncertainty = false;
+  bool refine_frames = true;  // slam.frame_refinement.enabled (the default)
+};
+
+Outcome RunStructured(const std::string& preset, const Setting& setting = {}) {
   SyntheticWorldOptions world_options;
   world_options.depth_model = StructuredDepth;
   world_options.depth_noise_rel = 0.02;
@@ -59,7 +64,8 @@ Outcome RunStructured(const std::string& preset, bool point_uncertainty = false)
   options.loop.enabled = false;
   options.relocalisation = false;
   ApplyDepthPriorPreset(preset, &options.depth_noise, &options.tracking.depth_reliability);
-  options.depth_noise.point_uncertainty_in_tracking = point_uncertainty;
+  options.depth_noise.point_uncertainty_in_tracking = setting.point_uncertainty;
+  options.tracking.frame_refinement.enabled = setting.refine_frames;
   SlamSystem system(options, world.camera(), /*depth_is_sensor=*/false, nullptr);
   Outcome outcome;
   for (int i = 0; i < kFrames; ++i) {
@@ -91,8 +97,9 @@ TEST(StructuredDepthTest, DoubtingBackEndBeatsFixedPriorsOnShapeErrors) {
       kFrames, doubt.path, 1000 * doubt.ate_sim3, 1000 * doubt.keyframe_ate_sim3,
       1000 * fixed.ate_sim3, 1000 * fixed.keyframe_ate_sim3, 1000 * doubt.frozen_ate_sim3);
   EXPECT_EQ(doubt.lost, 0);
-  // Measured (sequential, deterministic): doubt 18.7 mm, fixed 70.6 mm on a 2.31 m path; exact
-  // depth gives 2.5-3.2 mm. The bound sits between with margin on both sides.
+  // Measured (sequential, deterministic): doubt 9.5 mm (18.7 without frame refinement), fixed
+  // 69.6 mm on a 2.31 m path; exact depth gives 2.5-3.2 mm. The bound sits between with margin on
+  // both sides.
   const double bound = 0.0125 * doubt.path;
   EXPECT_LT(doubt.ate_sim3, bound);
   EXPECT_GT(fixed.ate_sim3, bound) << "the shape error no longer hurts fixed priors: test too easy";
@@ -101,16 +108,30 @@ TEST(StructuredDepthTest, DoubtingBackEndBeatsFixedPriorsOnShapeErrors) {
 
 // slam.depth_noise.point_uncertainty_in_tracking (off by default): weighting each match by its map
 // point's projected depth uncertainty makes the keyframes better and the frames between them worse
-// (measured 2.9 vs 5.5 mm keyframes, 47.8 vs 18.7 mm frames). Pinned here so a change in either
+// (measured 2.9 vs 5.5 mm keyframes, 26.9 vs 9.5 mm frames; 47.8 vs 18.7 mm before frame
+// refinement). Pinned here so a change in either
 // direction is noticed and the default revisited.
 TEST(StructuredDepthTest, PointUncertaintyInTrackingTradesFramesForKeyframes) {
   const Outcome plain = RunStructured("doubt");
-  const Outcome weighted = RunStructured("doubt", /*point_uncertainty=*/true);
+  const Outcome weighted = RunStructured("doubt", {.point_uncertainty = true});
   std::printf("point uncertainty in tracking: keyframes %.1f vs %.1f mm, frames %.1f vs %.1f mm\n",
               1000 * weighted.keyframe_ate_sim3, 1000 * plain.keyframe_ate_sim3,
               1000 * weighted.ate_sim3, 1000 * plain.ate_sim3);
   EXPECT_LT(weighted.keyframe_ate_sim3, plain.keyframe_ate_sim3);
   EXPECT_GT(weighted.ate_sim3, plain.ate_sim3);
+}
+
+// slam.frame_refinement: frames between keyframes re-solved against the map once local BA has
+// settled the points they matched. Without it the frames keep the error of the young, network-
+// placed points they were tracked against.
+TEST(StructuredDepthTest, FrameRefinementBringsFramesTowardsTheirKeyFrames) {
+  const Outcome refined = RunStructured("doubt");
+  const Outcome tracked = RunStructured("doubt", {.refine_frames = false});
+  std::printf("frame refinement: frames %.1f vs %.1f mm (keyframes %.1f vs %.1f mm)\n",
+              1000 * refined.ate_sim3, 1000 * tracked.ate_sim3, 1000 * refined.keyframe_ate_sim3,
+              1000 * tracked.keyframe_ate_sim3);
+  EXPECT_EQ(refined.lost, 0);
+  EXPECT_LT(refined.ate_sim3, 0.7 * tracked.ate_sim3);
 }
 
 }  // namespace

@@ -7,14 +7,17 @@ dropd_add_layer(app
     ablation_plan.cc
     batch_command.cc
     batch_plan.cc
+    batch_report.cc
     batch_runner.cc
     batch_summary.cc
     bench_command.cc
     demo_command.cc
     depth_eval_command.cc
     eval_command.cc
+    external_command.cc
     inspect_command.cc
     interrupt_handler.cc
+    model_command.cc
     output_folder.cc
     paper_results.cc
     pipeline.cc
@@ -30,6 +33,11 @@ dropd_add_layer(app
     run_outputs.cc
     run_session.cc
     sim_command.cc
+    slurm_batch.cc
+    slurm_options.cc
+    slurm_script.cc
+    speed_benchmark.cc
+    speed_command.cc
     suite_benchmark.cc
     suite_command.cc
     tum_benchmark.cc

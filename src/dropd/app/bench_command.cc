@@ -120,6 +120,7 @@ void AddBenchCommand(CLI::App& app, CommandRunner* runner) {
   tum->add_flag("--no-resume", args->no_resume, "Rerun jobs that already finished");
   tum->callback([runner, args] { *runner = [args] { return RunBenchTum(*args); }; });
   AddBenchSuiteCommand(bench, runner);  // suite_command.cc
+  AddBenchSpeedCommand(bench, runner);  // speed_command.cc
 }
 
 }  // namespace dropd::app

@@ -22,8 +22,11 @@ void AddBatchCommand(CLI::App& app, CommandRunner* runner);
 void AddBenchCommand(CLI::App& app, CommandRunner* runner);
 // `dropd bench suite`, a subcommand of `bench` (suite_command.cc).
 void AddBenchSuiteCommand(CLI::App* bench, CommandRunner* runner);
+// `dropd bench speed`, a subcommand of `bench` (speed_command.cc).
+void AddBenchSpeedCommand(CLI::App* bench, CommandRunner* runner);
 void AddAblateCommand(CLI::App& app, CommandRunner* runner);
 void AddDemoCommand(CLI::App& app, CommandRunner* runner);
 void AddReportCommand(CLI::App& app, CommandRunner* runner);
+void AddModelCommand(CLI::App& app, CommandRunner* runner);
 
 }  // namespace dropd::app

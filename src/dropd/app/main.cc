@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   dropd::app::AddAblateCommand(app, &runner);
   dropd::app::AddDemoCommand(app, &runner);
   dropd::app::AddReportCommand(app, &runner);
+  dropd::app::AddModelCommand(app, &runner);
 
   try {
     app.parse(argc, argv);

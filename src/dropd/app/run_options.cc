@@ -1,5 +1,6 @@
 #include "dropd/app/run_options.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "dropd/core/camera_presets.h"
@@ -29,6 +30,12 @@ void AddRunFlags(CLI::App* cmd, RunFlags* f) {
   cmd->add_flag("--localization", f->localization, "Track against the loaded map without changing it");
   cmd->add_option("--max-frames", f->max_frames, "Process at most this many frames");
   cmd->add_flag("--sequential", f->sequential, "Deterministic single-threaded mode");
+  cmd->add_flag("--live", f->live,
+                "Live: frames arrive at their timestamps' pace (a camera at its own) and are "
+                "dropped, not queued, while the pipeline is busy; prints the sustained rate");
+  cmd->add_option("--live-rate", f->live_rate,
+                  "--live replay speed x the timestamps' rate (1 = real time, 0 = as fast as the "
+                  "source)");
   cmd->add_flag("--json", f->json, "Print metrics.json to stdout instead of a summary");
   cmd->add_flag("--report", f->report, "Also write a self-contained report.html (docs/report.md)");
 }
@@ -69,6 +76,18 @@ RunConfig ResolveRunConfig(const RunFlags& f) {
     if (c.slam.load_map.empty()) throw ConfigError("slam.localization_only", "--localization needs --load-map");
     c.slam.localization_only = true;
   }
+  if (f.live_rate) {
+    if (!(*f.live_rate >= 0.0) || !std::isfinite(*f.live_rate)) {
+      throw ConfigError("run.live_rate", "--live-rate must be a finite number >= 0");
+    }
+    if (!f.live && !c.live) throw ConfigError("run.live_rate", "--live-rate needs --live");
+    c.live_rate = *f.live_rate;
+  }
+  if (f.live) c.live = true;
+  if (f.sequential && c.live) {
+    throw ConfigError("run.live", "--live drops frames by timing, --sequential is deterministic: "
+                                  "choose one");
+  }
   if (f.sequential) {
     c.slam.threaded = false;
     c.frontend.num_threads = 0;
@@ -100,6 +119,13 @@ std::string FormatRunSummary(const nlohmann::json& m, const std::filesystem::pat
     s << ")";
   }
   s << "\n";
+  if (m.contains("live")) {
+    const nlohmann::json& live = m["live"];
+    s << "  live: sustained " << live.value("sustained_fps", 0.0) << " FPS, processed "
+      << live["frames_processed"] << " of " << live["frames_in"] << " frames ("
+      << live["frames_dropped"] << " dropped), input " << live.value("input_fps", 0.0)
+      << " FPS\n";
+  }
   s.precision(4);
   if (m.contains("ate_se3")) {
     s << "  ATE RMSE se3 " << m["ate_se3"].value("rmse", 0.0) << " m, sim3 "

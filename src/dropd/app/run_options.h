@@ -33,6 +33,8 @@ struct RunFlags {
   bool localization = false;
   std::optional<int> max_frames;
   bool sequential = false;
+  bool live = false;                // run.live: drop frames instead of queueing when behind
+  std::optional<double> live_rate;  // run.live_rate: replay speed, 0 = as fast as the source
   bool json = false;
   bool report = false;     // also write report.html (report_writer.h)
   bool overwrite = false;  // replace an earlier run's results in `out` (output_folder.h)

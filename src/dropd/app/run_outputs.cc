@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "dropd/core/process_resources.h"
 #include "dropd/core/statistics.h"
 #include "dropd/io/atomic_file_writer.h"
 #include "dropd/io/ply_writer.h"
@@ -12,6 +13,8 @@
 
 namespace dropd::app {
 namespace {
+
+constexpr double kMsPerSecond = 1000.0;
 
 nlohmann::json Stats(const std::vector<double>& values) {
   if (values.empty()) return nullptr;
@@ -107,6 +110,30 @@ nlohmann::json FrameCounts(const RunResult& run) {
   return m;
 }
 
+// CPU time per frame, peak memory and the memory samples (rss vs frames, with the map's size).
+nlohmann::json ResourcesJson(const RunResult& run) {
+  const ProcessResources now = ReadProcessResources();
+  nlohmann::json samples = nlohmann::json::array();
+  for (const MemorySample& s : run.memory) {
+    samples.push_back({{"frames", s.frames},
+                       {"rss_mib", s.rss_mib},
+                       {"keyframes", s.keyframes},
+                       {"map_points", s.map_points}});
+  }
+  const double frames = static_cast<double>(run.frames.size());
+  return {{"cpu_seconds", run.cpu_seconds},
+          {"cpu_ms_per_frame", frames > 0 ? kMsPerSecond * run.cpu_seconds / frames : 0.0},
+          {"peak_rss_mib", now.peak_rss_mib},
+          {"rss_mib", now.rss_mib},
+          {"memory_samples", samples}};
+}
+
+nlohmann::json LiveJson(const LiveStats& live) {
+  return {{"frames_in", live.frames_in},           {"frames_processed", live.frames_processed},
+          {"frames_dropped", live.frames_dropped}, {"seconds", live.seconds},
+          {"sustained_fps", live.sustained_fps},   {"input_fps", live.input_fps}};
+}
+
 }  // namespace
 
 nlohmann::json BuildMetrics(const RunResult& run, Pipeline& pipeline, const RunConfig& config,
@@ -122,6 +149,8 @@ nlohmann::json BuildMetrics(const RunResult& run, Pipeline& pipeline, const RunC
   m["interrupted"] = run.interrupted;
   m["wall_seconds"] = run.wall_seconds;
   m["fps"] = run.wall_seconds > 0 ? run.frames.size() / run.wall_seconds : 0.0;
+  m["resources"] = ResourcesJson(run);
+  if (run.live) m["live"] = LiveJson(*run.live);
   for (const auto& [k, v] : timings) m["timing"][k == "total" ? "frontend_total" : k] = Stats(v);
   const auto mapper = pipeline.slam().local_mapper().Stats();
   m["timing"]["local_mapping_per_keyframe"] = Stats(mapper.keyframe_ms);

@@ -2,10 +2,14 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <exception>
 #include <thread>
 
 #include "dropd/core/bounded_queue.h"
+#include "dropd/core/process_resources.h"
 #include "dropd/core/stopwatch.h"
 
 namespace dropd::app {
@@ -13,6 +17,10 @@ namespace {
 
 // Capacity of the front end -> tracking queue: one frame in flight is enough to overlap them.
 constexpr std::size_t kFeatureQueueCapacity = 2;
+// Live mode: one pending camera frame (a newer one replaces it) and one processed frame waiting for
+// tracking, so the front end stalls, and frames drop at the source, as soon as tracking lags.
+constexpr std::size_t kLiveFrameSlots = 1;
+constexpr std::size_t kLiveFeatureQueueCapacity = 1;
 
 struct Processed {
   frontend::FeatureFrame features;
@@ -53,11 +61,122 @@ Processed RunFrontend(Pipeline& pipeline, io::InputFrame input) {
 
 bool Stopped(const RunHooks& hooks) { return hooks.stop != nullptr && hooks.stop->load(); }
 
+MemorySample SampleMemory(Pipeline& pipeline, std::size_t frames) {
+  MemorySample sample;
+  sample.frames = frames;
+  sample.rss_mib = ReadProcessResources().rss_mib;
+  sample.keyframes = pipeline.slam().NumKeyFrames();
+  sample.map_points = pipeline.slam().NumMapPoints();
+  return sample;
+}
+
+// Runs `body`, closing `queue` when it ends however it ends, and keeps its exception for the
+// thread that joins it.
+template <typename Queue, typename Body>
+std::thread StageThread(Queue& queue, std::exception_ptr& error, Body body) {
+  return std::thread([&queue, &error, body] {
+    try {
+      body();
+    } catch (...) {
+      error = std::current_exception();
+    }
+    queue.Close();
+  });
+}
+
+// Live mode: the source thread reads frames at `config.live_rate` times their timestamps' pace
+// (0: as fast as the reader delivers) into a slot a newer frame overwrites; a front-end thread
+// takes the newest frame whenever it is free; tracking runs on the calling thread.
+LiveStats RunLive(Pipeline& pipeline, const RunConfig& config, const RunHooks& hooks,
+                  const std::function<void(const Processed&)>& consume) {
+  using Clock = std::chrono::steady_clock;
+  BoundedQueue<io::InputFrame> slot(kLiveFrameSlots);
+  BoundedQueue<Processed> features(kLiveFeatureQueueCapacity);
+  std::atomic<std::size_t> frames_in{0}, dropped{0};
+  std::exception_ptr source_error, frontend_error;
+  const Clock::time_point start = Clock::now();
+  std::thread source = StageThread(slot, source_error, [&] {
+    std::optional<Timestamp> first;
+    while ((config.max_frames == 0 || frames_in < config.max_frames) && !Stopped(hooks) &&
+           !slot.closed()) {  // closed: tracking failed
+      auto input = pipeline.reader().Next();
+      if (!input) break;
+      if (!first) first = input->timestamp;
+      if (config.live_rate > 0.0) {
+        const std::chrono::duration<double> due((input->timestamp - *first) / config.live_rate);
+        std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(due));
+      }
+      ++frames_in;
+      dropped += slot.PushDropOldest(std::move(*input));
+    }
+  });
+  std::thread frontend = StageThread(features, frontend_error, [&] {
+    while (auto input = slot.Pop()) {
+      if (!features.Push(RunFrontend(pipeline, std::move(*input)))) break;
+    }
+  });
+  std::size_t processed = 0;
+  const auto join = [&] {
+    slot.Close();
+    features.Close();
+    source.join();
+    frontend.join();
+  };
+  try {
+    while (auto item = features.Pop()) {
+      consume(*item);
+      ++processed;
+    }
+  } catch (...) {
+    join();
+    throw;
+  }
+  join();
+  if (source_error) std::rethrow_exception(source_error);
+  if (frontend_error) std::rethrow_exception(frontend_error);
+  LiveStats live;
+  live.frames_in = frames_in;
+  live.frames_processed = processed;
+  // Replaced in the slot, plus what an interruption left in the channels.
+  live.frames_dropped = std::max(dropped.load(), live.frames_in - processed);
+  live.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (live.seconds > 0.0) {
+    live.sustained_fps = static_cast<double>(processed) / live.seconds;
+    live.input_fps = static_cast<double>(live.frames_in) / live.seconds;
+  }
+  return live;
+}
+
+void RunPipelined(Pipeline& pipeline, const RunConfig& config, const RunHooks& hooks,
+                  const std::function<void(const Processed&)>& consume) {
+  BoundedQueue<Processed> queue(kFeatureQueueCapacity);
+  std::exception_ptr producer_error;
+  std::thread producer = StageThread(queue, producer_error, [&] {
+    std::size_t produced = 0;
+    while ((config.max_frames == 0 || produced < config.max_frames) && !Stopped(hooks)) {
+      auto input = pipeline.reader().Next();
+      if (!input) break;
+      if (!queue.Push(RunFrontend(pipeline, std::move(*input)))) break;
+      ++produced;
+    }
+  });
+  try {
+    while (auto item = queue.Pop()) consume(*item);
+  } catch (...) {
+    queue.Close();
+    producer.join();
+    throw;
+  }
+  producer.join();
+  if (producer_error) std::rethrow_exception(producer_error);
+}
+
 }  // namespace
 
 RunResult RunSession(Pipeline& pipeline, const RunConfig& config, const RunHooks& hooks) {
   RunResult result;
   Stopwatch wall;
+  const double cpu_start = ReadProcessResources().cpu_seconds;
   io::SequenceReader& reader = pipeline.reader();
   if (config.start_frame > 0 && !reader.Seek(config.start_frame)) {
     throw ConfigError("run.start_frame", "cannot start at frame " + std::to_string(config.start_frame));
@@ -71,48 +190,29 @@ RunResult RunSession(Pipeline& pipeline, const RunConfig& config, const RunHooks
   const auto consume = [&](const Processed& item) {
     result.frames.push_back(Track(pipeline, item, hooks));
     if (hooks.progress) hooks.progress(result.frames.size(), total);
-    if (hooks.periodic && result.frames.size() % static_cast<std::size_t>(config.flush_every_frames) == 0) {
-      hooks.periodic();
+    if (result.frames.size() % static_cast<std::size_t>(config.flush_every_frames) == 0) {
+      if (hooks.periodic) hooks.periodic();
+      result.memory.push_back(SampleMemory(pipeline, result.frames.size()));
     }
   };
 
-  if (!config.pipelined) {
+  if (config.live) {
+    result.live = RunLive(pipeline, config, hooks, consume);
+  } else if (!config.pipelined) {
     while (within_budget(result.frames.size()) && !Stopped(hooks)) {
       auto input = reader.Next();
       if (!input) break;
       consume(RunFrontend(pipeline, std::move(*input)));
     }
   } else {
-    BoundedQueue<Processed> queue(kFeatureQueueCapacity);
-    std::exception_ptr producer_error;
-    std::thread producer([&] {
-      try {
-        std::size_t produced = 0;
-        while (within_budget(produced) && !Stopped(hooks)) {
-          auto input = reader.Next();
-          if (!input) break;
-          if (!queue.Push(RunFrontend(pipeline, std::move(*input)))) break;
-          ++produced;
-        }
-      } catch (...) {
-        producer_error = std::current_exception();
-      }
-      queue.Close();
-    });
-    try {
-      while (auto item = queue.Pop()) consume(*item);
-    } catch (...) {
-      queue.Close();
-      producer.join();
-      throw;
-    }
-    producer.join();
-    if (producer_error) std::rethrow_exception(producer_error);
+    RunPipelined(pipeline, config, hooks, consume);
   }
   result.interrupted = Stopped(hooks);
   if (result.interrupted) spdlog::warn("interrupted after {} frames; writing results", result.frames.size());
   pipeline.slam().Finish();
+  result.memory.push_back(SampleMemory(pipeline, result.frames.size()));
   result.wall_seconds = wall.ElapsedSeconds();
+  result.cpu_seconds = ReadProcessResources().cpu_seconds - cpu_start;
   return result;
 }
 

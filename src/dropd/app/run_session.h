@@ -3,7 +3,9 @@
 // Drives a Pipeline over its sequence: reads frames, runs the front end and tracks them, records
 // per-frame states and timings. In pipelined mode the front end of the next frame runs on a
 // producer thread while the current one is tracked (linked by a bounded queue); otherwise
-// everything is sequential and, with sequential modules and back end, deterministic.
+// everything is sequential and, with sequential modules and back end, deterministic. In live mode
+// (run.live) a source thread delivers frames at their timestamps' pace into a one-frame slot that
+// a newer frame overwrites while the front end is busy: frames are dropped, never queued.
 
 #include <atomic>
 #include <functional>
@@ -51,10 +53,33 @@ struct RunHooks {
   std::function<void(const frontend::FeatureFrame&, const slam::TrackingResult&)> tracked;
 };
 
+// Process memory and map size, sampled every run.flush_every_frames tracked frames: how memory
+// grows with the length of the input (docs/benchmarks.md).
+struct MemorySample {
+  std::size_t frames = 0;  // tracked so far
+  double rss_mib = 0.0;
+  std::size_t keyframes = 0;
+  std::size_t map_points = 0;
+};
+
+// Live mode (run.live): what arrived, what was processed and what was dropped because the
+// pipeline was busy. frames_in == frames_processed + frames_dropped.
+struct LiveStats {
+  std::size_t frames_in = 0;
+  std::size_t frames_processed = 0;
+  std::size_t frames_dropped = 0;
+  double seconds = 0.0;        // first frame read to last frame tracked
+  double sustained_fps = 0.0;  // frames_processed / seconds
+  double input_fps = 0.0;      // frames_in / seconds
+};
+
 struct RunResult {
   std::vector<FrameLog> frames;
   double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;  // process CPU time (all threads) over the same span
   bool interrupted = false;
+  std::vector<MemorySample> memory;
+  std::optional<LiveStats> live;
 };
 
 RunResult RunSession(Pipeline& pipeline, const RunConfig& config, const RunHooks& hooks);

@@ -3,6 +3,7 @@ dropd_add_layer(core
     camera_presets.cc
     logging.cc
     pinhole_camera.cc
+    process_resources.cc
     regular_file.cc
     resource_paths.cc
     rigid3d.cc

@@ -1,8 +1,9 @@
 #pragma once
 
 // A blocking FIFO with a fixed capacity, the only channel between DropD's threads. Producers block
-// when it is full (back-pressure instead of unbounded memory), consumers block when it is empty, and
-// Close() wakes everybody so pipelines shut down without polling.
+// when it is full (back-pressure instead of unbounded memory) or, in live mode, replace the oldest
+// item (PushDropOldest); consumers block when it is empty, and Close() wakes everybody so pipelines
+// shut down without polling.
 
 #include <condition_variable>
 #include <cstddef>
@@ -38,6 +39,22 @@ class BoundedQueue {
     items_.push_back(std::move(item));
     not_empty_.notify_one();
     return true;
+  }
+
+  // Never blocks: when full, the oldest items are discarded to make room (a live camera's
+  // latest frame matters, an old one does not). Returns how many were discarded; a closed queue
+  // discards `item` itself and returns 1.
+  std::size_t PushDropOldest(T item) {
+    std::lock_guard lock(mutex_);
+    if (closed_) return 1;
+    std::size_t dropped = 0;
+    while (items_.size() >= capacity_) {
+      items_.pop_front();
+      ++dropped;
+    }
+    items_.push_back(std::move(item));
+    not_empty_.notify_one();
+    return dropped;
   }
 
   // Blocks while empty. Returns nullopt when the queue is closed and drained.

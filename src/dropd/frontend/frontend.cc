@@ -12,6 +12,11 @@
 #include "dropd/core/stopwatch.h"
 
 namespace dropd::frontend {
+namespace {
+// Bounds of the carried-mask options: beyond them a mask would be stale or cover the image.
+constexpr int kMaxSegmentationEvery = 1000;
+constexpr int kMaxMaskGrowthPx = 200;
+}  // namespace
 
 struct Frontend::ModuleOutputs {
   cv::Mat depth;
@@ -30,8 +35,32 @@ struct Frontend::ModuleOutputs {
 void Frontend::Options::Check() const {
   CheckThreadCount("frontend.num_threads", num_threads, 0);  // 0 = sequential
   CheckIntRange("keypoints.budget", feature_budget, 1, kMaxFeatureBudget);
+  CheckIntRange("frontend.segmentation_every", segmentation_every, 1, kMaxSegmentationEvery);
+  CheckIntRange("frontend.carried_mask_growth_px", carried_mask_growth_px, 0, kMaxMaskGrowthPx);
   depth_lookup.Check();
   descriptor.Check();
+}
+
+bool Frontend::SegmentThisFrame() const {
+  return frames_since_mask_ < 0 || frames_since_mask_ + 1 >= options_.segmentation_every;
+}
+
+void Frontend::RecordMask(const ModuleOutputs& out) {
+  if (options_.segmentation_every <= 1) return;
+  const bool usable = out.segmentation_error.empty() && !out.mask.empty();
+  last_mask_ = usable ? out.mask.clone() : cv::Mat();  // the frame's copy leaves with the frame
+  frames_since_mask_ = usable ? 0 : -1;                // a failure is retried on the next frame
+}
+
+cv::Mat Frontend::CarriedMask() {
+  ++frames_since_mask_;
+  const int radius = options_.carried_mask_growth_px * frames_since_mask_;
+  if (radius == 0 || cv::countNonZero(last_mask_) == 0) return last_mask_.clone();
+  cv::Mat grown;
+  const cv::Mat kernel =
+      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+  cv::dilate(last_mask_, grown, kernel);
+  return grown;
 }
 
 Frontend::Frontend(const PinholeCamera& camera, std::unique_ptr<perception::DepthEstimator> depth,
@@ -95,11 +124,19 @@ void Frontend::RunModules(const io::InputFrame& frame, const cv::Mat& gray, Modu
   };
   // Submission order is the execution order in sequential mode.
   std::vector<std::future<void>> running;
-  if (segmenter_) running.push_back(pool_->Submit(segmentation_task));
+  const bool segment = segmenter_ && SegmentThisFrame();
+  if (segment) {
+    running.push_back(pool_->Submit(segmentation_task));
+  } else if (segmenter_) {
+    const Stopwatch watch;
+    out->mask = CarriedMask();
+    out->segmentation_ms = watch.ElapsedMs();
+  }
   running.push_back(pool_->Submit(depth_task));
   running.push_back(pool_->Submit(keypoint_task));
   for (auto& f : running) f.wait();  // every task must finish before *out or the frame go away
   for (auto& f : running) f.get();   // rethrows a keypoint failure, which is not recoverable
+  if (segment) RecordMask(*out);
 }
 
 void Frontend::Fuse(ModuleOutputs&& m, FeatureFrame* out) const {

@@ -41,6 +41,13 @@ class Frontend {
     bool keep_gray = true;       // FeatureFrame::gray (relocalisation, visualisation)
     bool keep_color = false;     // FeatureFrame::color (map point colours, reports)
     bool keep_depth_map = true;  // FeatureFrame::depth_map (scale estimation, reports)
+    // Run the segmenter on every this many frames (1 = every frame, the paper's pipeline). In
+    // between, the last mask is carried over, dilated by carried_mask_growth_px per frame since it
+    // was segmented to cover how far a person may have moved (not warped: the front end runs ahead
+    // of tracking, so the camera's motion is not known yet). Segmentation is the front end's
+    // largest cost with the shipped 640x640 YOLO (docs/benchmarks.md).
+    int segmentation_every = 1;
+    int carried_mask_growth_px = 4;
     DepthSampler::Options depth_lookup;
     perception::OrbDescriptorExtractor::Options descriptor;
 
@@ -71,6 +78,9 @@ class Frontend {
   struct ModuleOutputs;
   void RunModules(const io::InputFrame& frame, const cv::Mat& gray, ModuleOutputs* out);
   void Fuse(ModuleOutputs&& modules, FeatureFrame* frame) const;
+  bool SegmentThisFrame() const;
+  void RecordMask(const ModuleOutputs& out);
+  cv::Mat CarriedMask();
 
   PinholeCamera camera_;
   std::unique_ptr<perception::DepthEstimator> depth_;
@@ -82,6 +92,8 @@ class Frontend {
   Options options_;
   std::unique_ptr<ThreadPool> pool_;
   std::size_t frames_without_sensor_depth_ = 0;
+  cv::Mat last_mask_;           // the last segmented dynamic mask (segmentation_every > 1)
+  int frames_since_mask_ = -1;  // frames since last_mask_ was segmented; -1 = none usable
 };
 
 }  // namespace dropd::frontend

@@ -20,11 +20,15 @@ set(DROPD_PERCEPTION_SOURCES
   letterbox.cc
   network_depth_estimator.cc
   non_max_suppression.cc
+  onnx_model_editor.cc
   onnx_model_info.cc
+  onnx_tensor.cc
   opencv_dnn_backend.cc
   orb_descriptor_extractor.cc
   orb_detector.cc
   perception_factory.cc
+  proto_wire_reader.cc
+  proto_wire_writer.cc
   scaled_depth_estimator.cc
   selfie_segmenter.cc
   sensor_depth_estimator.cc
@@ -33,6 +37,7 @@ set(DROPD_PERCEPTION_SOURCES
   torch_pickle_reader_machine.cc
   yolo_decoder.cc
   yolo_model_family.cc
+  yolo_resizer.cc
   yolo_segmenter.cc
 )
 

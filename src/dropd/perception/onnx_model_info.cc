@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "dropd/core/errors.h"
+#include "dropd/perception/proto_wire_reader.h"
 
 namespace dropd::perception {
 namespace {
@@ -34,98 +35,18 @@ constexpr int kTypeTensorShape = 2;
 constexpr int kShapeDim = 1;
 constexpr int kDimValue = 1;
 
-enum WireType { kVarint = 0, kFixed64 = 1, kLengthDelimited = 2, kFixed32 = 5 };
-
-// Thrown on malformed protobuf data; converted into ModelError with the file name.
-struct ParseFailure : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-// A cursor over one protobuf message. Unknown fields are skipped, as protobuf requires.
-class ProtoReader {
- public:
-  explicit ProtoReader(std::string_view data) : data_(data) {}
-
-  bool Next() {
-    if (pos_ >= data_.size()) return false;
-    const uint64_t key = ReadVarint();
-    field_ = static_cast<int>(key >> 3);
-    wire_ = static_cast<int>(key & 7);
-    if (field_ == 0) throw ParseFailure("field number 0");
-    return true;
-  }
-  int field() const { return field_; }
-  int wire() const { return wire_; }
-
-  uint64_t Varint() {
-    Expect(kVarint);
-    return ReadVarint();
-  }
-  std::string_view Bytes() {
-    Expect(kLengthDelimited);
-    const uint64_t size = ReadVarint();
-    if (size > data_.size() - pos_) throw ParseFailure("length runs past the end of the data");
-    std::string_view out = data_.substr(pos_, size);
-    pos_ += size;
-    return out;
-  }
-  void Skip() {
-    switch (wire_) {
-      case kVarint:
-        ReadVarint();
-        break;
-      case kFixed64:
-        Advance(8);
-        break;
-      case kLengthDelimited:
-        Bytes();
-        break;
-      case kFixed32:
-        Advance(4);
-        break;
-      default:
-        throw ParseFailure("unsupported wire type " + std::to_string(wire_));
-    }
-  }
-
- private:
-  void Expect(int wire) const {
-    if (wire_ != wire)
-      throw ParseFailure("unexpected wire type for field " + std::to_string(field_));
-  }
-  void Advance(std::size_t n) {
-    if (n > data_.size() - pos_) throw ParseFailure("fixed field runs past the end of the data");
-    pos_ += n;
-  }
-  uint64_t ReadVarint() {
-    uint64_t value = 0;
-    for (int shift = 0; shift < 64; shift += 7) {
-      if (pos_ >= data_.size()) throw ParseFailure("varint runs past the end of the data");
-      const auto byte = static_cast<uint8_t>(data_[pos_++]);
-      value |= static_cast<uint64_t>(byte & 0x7f) << shift;
-      if ((byte & 0x80) == 0) return value;
-    }
-    throw ParseFailure("varint longer than 10 bytes");
-  }
-
-  std::string_view data_;
-  std::size_t pos_ = 0;
-  int field_ = 0;
-  int wire_ = 0;
-};
-
 std::vector<int64_t> ParseShape(std::string_view shape_bytes) {
   std::vector<int64_t> shape;
-  ProtoReader shape_reader(shape_bytes);
+  ProtoWireReader shape_reader(shape_bytes);
   while (shape_reader.Next()) {
     if (shape_reader.field() != kShapeDim) {
       shape_reader.Skip();
       continue;
     }
     int64_t value = -1;  // dim_param or unset: dynamic
-    ProtoReader dim(shape_reader.Bytes());
+    ProtoWireReader dim(shape_reader.Bytes());
     while (dim.Next()) {
-      if (dim.field() == kDimValue && dim.wire() == kVarint) {
+      if (dim.field() == kDimValue && dim.wire() == WireType::kVarint) {
         value = static_cast<int64_t>(dim.Varint());
       } else {
         dim.Skip();
@@ -136,37 +57,8 @@ std::vector<int64_t> ParseShape(std::string_view shape_bytes) {
   return shape;
 }
 
-TensorInfo ParseValueInfo(std::string_view bytes) {
-  TensorInfo info;
-  ProtoReader value_info(bytes);
-  while (value_info.Next()) {
-    if (value_info.field() == kValueInfoName) {
-      info.name = std::string(value_info.Bytes());
-    } else if (value_info.field() == kValueInfoType) {
-      ProtoReader type(value_info.Bytes());
-      while (type.Next()) {
-        if (type.field() != kTypeTensor) {
-          type.Skip();
-          continue;
-        }
-        ProtoReader tensor(type.Bytes());
-        while (tensor.Next()) {
-          if (tensor.field() == kTypeTensorShape) {
-            info.shape = ParseShape(tensor.Bytes());
-          } else {
-            tensor.Skip();
-          }
-        }
-      }
-    } else {
-      value_info.Skip();
-    }
-  }
-  return info;
-}
-
 std::string TensorName(std::string_view tensor_bytes) {
-  ProtoReader tensor(tensor_bytes);
+  ProtoWireReader tensor(tensor_bytes);
   while (tensor.Next()) {
     if (tensor.field() == kTensorName) return std::string(tensor.Bytes());
     tensor.Skip();
@@ -177,7 +69,7 @@ std::string TensorName(std::string_view tensor_bytes) {
 void ParseGraph(std::string_view graph_bytes, OnnxModelInfo* info) {
   std::vector<TensorInfo> declared_inputs;
   std::set<std::string> initializers;
-  ProtoReader graph(graph_bytes);
+  ProtoWireReader graph(graph_bytes);
   while (graph.Next()) {
     switch (graph.field()) {
       case kGraphNode:
@@ -188,10 +80,10 @@ void ParseGraph(std::string_view graph_bytes, OnnxModelInfo* info) {
         initializers.insert(TensorName(graph.Bytes()));
         break;
       case kGraphInput:
-        declared_inputs.push_back(ParseValueInfo(graph.Bytes()));
+        declared_inputs.push_back(ParseOnnxValueInfo(graph.Bytes()));
         break;
       case kGraphOutput:
-        info->outputs.push_back(ParseValueInfo(graph.Bytes()));
+        info->outputs.push_back(ParseOnnxValueInfo(graph.Bytes()));
         break;
       default:
         graph.Skip();
@@ -205,7 +97,7 @@ void ParseGraph(std::string_view graph_bytes, OnnxModelInfo* info) {
 int64_t ParseOpset(std::string_view bytes) {
   std::string domain;
   int64_t version = 0;
-  ProtoReader opset(bytes);
+  ProtoWireReader opset(bytes);
   while (opset.Next()) {
     if (opset.field() == kOpsetDomain) {
       domain = std::string(opset.Bytes());
@@ -221,11 +113,11 @@ int64_t ParseOpset(std::string_view bytes) {
 void ParseMetadataEntry(std::string_view bytes, std::map<std::string, std::string>* metadata) {
   std::string key;
   std::string value;
-  ProtoReader entry(bytes);
+  ProtoWireReader entry(bytes);
   while (entry.Next()) {
-    if (entry.field() == kEntryKey && entry.wire() == kLengthDelimited) {
+    if (entry.field() == kEntryKey && entry.wire() == WireType::kLengthDelimited) {
       key = std::string(entry.Bytes());
-    } else if (entry.field() == kEntryValue && entry.wire() == kLengthDelimited) {
+    } else if (entry.field() == kEntryValue && entry.wire() == WireType::kLengthDelimited) {
       value = std::string(entry.Bytes());
     } else {
       entry.Skip();
@@ -236,6 +128,35 @@ void ParseMetadataEntry(std::string_view bytes, std::map<std::string, std::strin
 
 }  // namespace
 
+TensorInfo ParseOnnxValueInfo(std::string_view bytes) {
+  TensorInfo info;
+  ProtoWireReader value_info(bytes);
+  while (value_info.Next()) {
+    if (value_info.field() == kValueInfoName) {
+      info.name = std::string(value_info.Bytes());
+    } else if (value_info.field() == kValueInfoType) {
+      ProtoWireReader type(value_info.Bytes());
+      while (type.Next()) {
+        if (type.field() != kTypeTensor) {
+          type.Skip();
+          continue;
+        }
+        ProtoWireReader tensor(type.Bytes());
+        while (tensor.Next()) {
+          if (tensor.field() == kTypeTensorShape) {
+            info.shape = ParseShape(tensor.Bytes());
+          } else {
+            tensor.Skip();
+          }
+        }
+      }
+    } else {
+      value_info.Skip();
+    }
+  }
+  return info;
+}
+
 OnnxModelInfo ReadOnnxModelInfo(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
@@ -244,32 +165,36 @@ OnnxModelInfo ReadOnnxModelInfo(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (!in.good() && !in.eof()) throw ModelError(path, "cannot read the file");
-  if (data.empty()) throw ModelError(path, "the file is empty");
+  return ReadOnnxModelInfoFromBytes(data, path);
+}
 
+OnnxModelInfo ReadOnnxModelInfoFromBytes(std::string_view data, const std::string& name) {
+  if (data.empty()) throw ModelError(name, "the file is empty");
   OnnxModelInfo info;
   bool has_graph = false;
   try {
-    ProtoReader model(data);
+    ProtoWireReader model(data);
     while (model.Next()) {
-      if (model.field() == kModelIrVersion && model.wire() == kVarint) {
+      if (model.field() == kModelIrVersion && model.wire() == WireType::kVarint) {
         info.ir_version = static_cast<int64_t>(model.Varint());
-      } else if (model.field() == kModelGraph && model.wire() == kLengthDelimited) {
+      } else if (model.field() == kModelGraph && model.wire() == WireType::kLengthDelimited) {
         ParseGraph(model.Bytes(), &info);
         has_graph = true;
-      } else if (model.field() == kModelOpsetImport && model.wire() == kLengthDelimited) {
+      } else if (model.field() == kModelOpsetImport && model.wire() == WireType::kLengthDelimited) {
         info.opset = std::max(info.opset, ParseOpset(model.Bytes()));
-      } else if (model.field() == kModelMetadataProps && model.wire() == kLengthDelimited) {
+      } else if (model.field() == kModelMetadataProps &&
+                 model.wire() == WireType::kLengthDelimited) {
         ParseMetadataEntry(model.Bytes(), &info.metadata);
       } else {
         model.Skip();
       }
     }
-  } catch (const ParseFailure& e) {
-    throw ModelError(path,
+  } catch (const ProtoWireError& e) {
+    throw ModelError(name,
                      std::string("not a valid ONNX file (truncated or corrupt: ") + e.what() + ")");
   }
   if (!has_graph || info.ir_version <= 0 || info.num_nodes == 0 || info.outputs.empty()) {
-    throw ModelError(path, "not a valid ONNX model (no graph, nodes or outputs found)");
+    throw ModelError(name, "not a valid ONNX model (no graph, nodes or outputs found)");
   }
   return info;
 }

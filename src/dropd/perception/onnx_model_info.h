@@ -7,6 +7,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dropd/perception/inference_backend.h"
@@ -27,5 +28,11 @@ struct OnnxModelInfo {
 
 // Throws ModelError if the file is missing, unreadable, truncated or not an ONNX model.
 OnnxModelInfo ReadOnnxModelInfo(const std::string& path);
+// The same for a model already in memory (e.g. a rewritten copy); `name` goes into the errors.
+OnnxModelInfo ReadOnnxModelInfoFromBytes(std::string_view data, const std::string& name);
+
+// Name and declared shape of one serialized ValueInfoProto (dim_param or unset dims are -1).
+// Throws ProtoWireError if it is corrupt.
+TensorInfo ParseOnnxValueInfo(std::string_view bytes);
 
 }  // namespace dropd::perception

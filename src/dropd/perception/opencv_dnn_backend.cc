@@ -5,7 +5,6 @@
 #include <algorithm>
 
 #include "dropd/core/errors.h"
-#include "dropd/perception/onnx_model_info.h"
 #include "dropd/perception/tensor_utils.h"
 
 namespace dropd::perception {
@@ -29,7 +28,23 @@ void OpencvDnnBackend::Load(const std::string& model_path) {
   } catch (const cv::Exception& e) {
     throw ModelError(model_path, std::string("OpenCV DNN cannot load it: ") + e.what());
   }
-  if (net_.empty()) throw ModelError(model_path, "OpenCV DNN returned an empty network");
+  Finish(info);
+}
+
+void OpencvDnnBackend::LoadFromMemory(const std::string& model_path, const std::string& model) {
+  model_path_ = model_path;
+  const OnnxModelInfo info = ReadOnnxModelInfoFromBytes(model, model_path);
+  if (info.inputs.empty()) throw ModelError(model_path, "the ONNX graph declares no inputs");
+  try {
+    net_ = cv::dnn::readNetFromONNX(model.data(), model.size());
+  } catch (const cv::Exception& e) {
+    throw ModelError(model_path, std::string("OpenCV DNN cannot load it: ") + e.what());
+  }
+  Finish(info);
+}
+
+void OpencvDnnBackend::Finish(const OnnxModelInfo& info) {
+  if (net_.empty()) throw ModelError(model_path_, "OpenCV DNN returned an empty network");
   inputs_ = info.inputs;
   outputs_ = info.outputs;
   std::vector<std::string> input_names;
@@ -40,7 +55,7 @@ void OpencvDnnBackend::Load(const std::string& model_path) {
   std::string signature;
   for (const auto& t : inputs_) signature += " in " + t.ToString();
   for (const auto& t : outputs_) signature += " out " + t.ToString();
-  spdlog::debug("opencv-dnn loaded {}:{}", model_path, signature);
+  spdlog::debug("opencv-dnn loaded {}:{}", model_path_, signature);
 }
 
 void OpencvDnnBackend::SelectDevice() {

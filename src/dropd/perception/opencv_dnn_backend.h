@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "dropd/perception/inference_backend.h"
+#include "dropd/perception/onnx_model_info.h"
 
 namespace dropd::perception {
 
@@ -19,6 +20,9 @@ class OpencvDnnBackend : public InferenceBackend {
   explicit OpencvDnnBackend(const BackendOptions& options);
 
   void Load(const std::string& model_path) override;
+  // Loads a serialized ONNX model from memory (e.g. a copy rewritten for another input size);
+  // `model_path` names it in logs and errors and is what ModelPath() returns.
+  void LoadFromMemory(const std::string& model_path, const std::string& model);
   std::vector<TensorInfo> Inputs() const override { return inputs_; }
   std::vector<TensorInfo> Outputs() const override { return outputs_; }
   std::vector<cv::Mat> Run(const std::vector<cv::Mat>& inputs) override;
@@ -29,6 +33,7 @@ class OpencvDnnBackend : public InferenceBackend {
   static bool CudaAvailable();
 
  private:
+  void Finish(const OnnxModelInfo& info);
   void SelectDevice();
   void ResolveOutputLayerNames();
 

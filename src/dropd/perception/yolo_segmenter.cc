@@ -4,10 +4,13 @@
 
 #include "dropd/core/errors.h"
 #include "dropd/core/option_limits.h"
+#include "dropd/core/stopwatch.h"
 #include "dropd/perception/coco_classes.h"
 #include "dropd/perception/letterbox.h"
 #include "dropd/perception/onnx_model_info.h"
+#include "dropd/perception/opencv_dnn_backend.h"
 #include "dropd/perception/tensor_utils.h"
+#include "dropd/perception/yolo_resizer.h"
 
 namespace dropd::perception {
 namespace {
@@ -50,7 +53,7 @@ void YoloSegmenterOptions::Check() const {
 YoloSegmenter::YoloSegmenter(Options options) : options_(std::move(options)) {
   options_.Check();
   backend_ = MakeInferenceBackend(options_.backend);
-  backend_->Load(options_.model_path);
+  LoadModel();
   // Only ONNX files carry exporter metadata; TorchScript files are named by their file name.
   const bool onnx = backend_->Name() == "opencv";
   family_ =
@@ -81,6 +84,41 @@ YoloSegmenter::YoloSegmenter(Options options) : options_(std::move(options)) {
 }
 
 YoloSegmenter::~YoloSegmenter() = default;
+
+// segmentation.input_width/height name the network size. A TorchScript model takes it as it is;
+// an ONNX file with its size baked in (DropD's YOLOv8n-seg at 640x640) is rewritten in memory for
+// the requested size, so no resized copy has to be prepared by hand.
+void YoloSegmenter::LoadModel() {
+  const std::string& path = options_.model_path;
+  auto* dnn = dynamic_cast<OpencvDnnBackend*>(backend_.get());
+  const cv::Size wanted(options_.input_width, options_.input_height);
+  if (dnn == nullptr || wanted.width == 0) {
+    backend_->Load(path);
+    return;
+  }
+  const OnnxModelInfo info = ReadOnnxModelInfo(path);
+  const auto& s = info.inputs.size() == 1 ? info.inputs[0].shape : std::vector<int64_t>{};
+  const bool nhwc = s.size() == 4 && s[3] == kImageChannels;
+  const cv::Size declared = s.size() != 4 ? cv::Size()
+                            : nhwc        ? cv::Size(static_cast<int>(s[2]), static_cast<int>(s[1]))
+                                   : cv::Size(static_cast<int>(s[3]), static_cast<int>(s[2]));
+  if (declared.width <= 0 || declared.height <= 0 || declared == wanted) {
+    backend_->Load(path);  // dynamic input (sized in InspectInput) or already the wanted size
+    return;
+  }
+  const Stopwatch timer;
+  YoloResizeOptions resize;
+  resize.width = wanted.width;
+  resize.height = wanted.height;
+  resize.Check("segmentation.input_width", "segmentation.input_height");
+  const YoloResizeResult resized = YoloResizer(resize).ResizeFile(path);
+  const double rewrite_ms = timer.ElapsedMs();
+  dnn->LoadFromMemory(path, resized.model);
+  spdlog::info(
+      "segmentation 'yolo': rewrote {} in memory for segmentation.input_width/height: {} "
+      "({:.0f} ms)",
+      path, resized.Summary(), rewrite_ms);
+}
 
 void YoloSegmenter::InspectInput() {
   const auto inputs = backend_->Inputs();

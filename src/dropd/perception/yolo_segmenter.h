@@ -6,8 +6,9 @@
 // boxes normalised to [0,1], prototypes [1,H/4,W/4,32]) and the standard Ultralytics
 // ONNX/TorchScript export (input [1,3,H,W], boxes in network pixels, prototypes [1,32,H/4,W/4]).
 // The network size is read from the model, so resized copies (scripts/resize_yolo_onnx.py, e.g.
-// 320x320 for speed) work unchanged. Images are letterboxed, detections filtered by class score and
-// per-class NMS.
+// 320x320 for speed) work unchanged; input_width/height ask for another size, for which DropD's
+// ONNX is rewritten in memory (yolo_resizer.h). Images are letterboxed, detections filtered by
+// class score and per-class NMS.
 
 #include <memory>
 #include <string>
@@ -23,7 +24,9 @@ namespace dropd::perception {
 struct YoloSegmenterOptions {
   std::string model_path;
   BackendOptions backend;
-  // Network input size when the model has no static shape (TorchScript); 0 = from the model.
+  // Network input size; 0 = from the model. A model without static shapes (TorchScript) runs at
+  // this size; DropD's NHWC ONNX (its size baked into constants) is rewritten in memory for it
+  // (yolo_resizer.h), e.g. 320x256 runs ~4x faster than the shipped 640x640. Multiples of 32.
   int input_width = 0;
   int input_height = 0;
   int num_classes = 80;  // COCO
@@ -58,6 +61,7 @@ class YoloSegmenter : public InstanceSegmenter {
   const YoloModelFamily& family() const { return family_; }
 
  private:
+  void LoadModel();
   void InspectInput();
   void InspectOutputs(const std::vector<cv::Mat>& outputs);
   std::vector<cv::Mat> RunNetwork(const cv::Mat& bgr, const Letterbox& box);

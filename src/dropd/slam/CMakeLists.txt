@@ -29,6 +29,7 @@ dropd_add_layer(slam
     map_serializer.cc
     matcher_options.cc
     motion_consistency_check.cc
+    frame_refiner.cc
     nearest_descriptor.cc
     place_verifier.cc
     pose_optimizer.cc
@@ -38,6 +39,7 @@ dropd_add_layer(slam
     scale_pyramid.cc
     slam_system.cc
     tracker.cc
+    tracker_refinement.cc
     tracker_depth.cc
     triangulation.cc
     texture_generator.cc

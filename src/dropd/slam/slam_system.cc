@@ -131,6 +131,8 @@ void SlamSystem::Finish() {
     loop_closer_->WaitUntilIdle();
     loop_closer_->Stop();
   }
+  std::lock_guard lock(map_->mutex());
+  tracker_->RefinePendingFrames();
 }
 
 void SlamSystem::SaveMap(const std::filesystem::path& path) const {

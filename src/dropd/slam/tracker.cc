@@ -38,6 +38,7 @@ void TrackerOptions::Check() const {
   depth_scale.Check();
   depth_reliability.Check();
   motion_check.Check();
+  frame_refinement.Check();
 }
 
 Tracker::Tracker(const TrackerOptions& options, Map* map, const PinholeCamera& camera,
@@ -55,7 +56,8 @@ Tracker::Tracker(const TrackerOptions& options, Map* map, const PinholeCamera& c
       pose_optimizer_(options.pose, camera),
       depth_scale_(options.depth_scale),
       reliability_(options.depth_reliability, camera.width(), camera.height(),
-                   depth_noise.options().predicted_relative) {
+                   depth_noise.options().predicted_relative),
+      frame_refiner_(options.frame_refinement, &pose_optimizer_) {
   if (options_.motion_check.enabled) motion_check_.emplace(options_.motion_check, camera, pyramid);
   std::lock_guard lock(map_->mutex());
   if (map_->NumKeyFrames() > 0) {
@@ -149,6 +151,7 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
     last_known_T_cam_world_ = frame.T_cam_world;
   }
   Record(frame, state_);
+  KeepForRefinement(frame, result.new_keyframe != nullptr);
   last_frame_ = std::move(frame);
   result.tracking_ms = timer.ElapsedMs();
   return result;

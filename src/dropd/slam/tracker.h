@@ -19,24 +19,16 @@
 #include "dropd/slam/depth_scale_estimator.h"
 #include "dropd/slam/descriptor_matcher.h"
 #include "dropd/slam/frame.h"
+#include "dropd/slam/frame_refiner.h"
 #include "dropd/slam/map.h"
 #include "dropd/slam/motion_consistency_check.h"
 #include "dropd/slam/pose_optimizer.h"
 #include "dropd/slam/projection_matcher.h"
 #include "dropd/slam/tracker_options.h"
 #include "dropd/slam/tracking_state.h"
+#include "dropd/slam/trajectory_record.h"
 
 namespace dropd::slam {
-
-// Pose of every frame relative to its reference keyframe, so the trajectory follows later map
-// corrections (bundle adjustment, loop closure).
-struct TrajectoryRecord {
-  Timestamp timestamp = 0.0;
-  std::size_t frame_index = 0;
-  KeyFrame* reference = nullptr;
-  Rigid3d T_cam_ref;
-  TrackingState state = TrackingState::kLost;
-};
 
 class Tracker {
  public:
@@ -56,6 +48,10 @@ class Tracker {
   TrackingState state() const { return state_; }
   const std::vector<TrajectoryRecord>& records() const { return records_; }
   const Frame& last_frame() const { return last_frame_; }
+  // Re-solves the frames still waiting for refinement (frame_refiner.h); called once the map is
+  // final. Requires the map lock.
+  void RefinePendingFrames();
+  const FrameRefiner& frame_refiner() const { return frame_refiner_; }
 
  private:
   bool Initialize(Frame& frame);
@@ -84,6 +80,8 @@ class Tracker {
   std::shared_ptr<const FeatureSet> KeyFrameFeatures(const Frame& frame,
                                                      std::vector<int>* index) const;
   void Record(const Frame& frame, TrackingState state);
+  // Hands a tracked frame's inlier matches to the refiner and re-solves the frames that are due.
+  void KeepForRefinement(const Frame& frame, bool is_keyframe);
   // After loop closure / global BA moved the map, re-express the last frame in the new map frame.
   void ResyncWithMap();
 
@@ -101,6 +99,7 @@ class Tracker {
   Relocalizer relocalizer_;
   std::optional<MotionConsistencyCheck> motion_check_;  // slam.motion_check.enabled
   MotionCheckResult last_check_;                        // of the frame being tracked
+  FrameRefiner frame_refiner_;
 
   TrackingState state_ = TrackingState::kNotInitialized;
   Frame last_frame_;

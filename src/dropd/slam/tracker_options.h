@@ -5,6 +5,7 @@
 
 #include "dropd/slam/depth_reliability_estimator.h"
 #include "dropd/slam/depth_scale_estimator.h"
+#include "dropd/slam/frame_refiner.h"
 #include "dropd/slam/motion_consistency_check.h"
 #include "dropd/slam/pose_optimizer.h"
 
@@ -46,6 +47,7 @@ struct TrackerOptions {
   DepthScaleOptions depth_scale;
   DepthReliabilityOptions depth_reliability;
   MotionConsistencyOptions motion_check;  // off by default (docs/results.md has the measurements)
+  FrameRefinementOptions frame_refinement;  // frames re-solved against the settled map
 
   void Check() const;
 };

@@ -115,6 +115,8 @@ void ReadFrontend(const YamlReader& y, RunConfig* c) {
     f.depth_lookup.interpolation = frontend::ParseDepthInterpolation(interpolation);
   }
   y.Read("frontend.max_neighbour_ratio", &f.depth_lookup.max_neighbour_ratio);
+  y.Read("frontend.segmentation_every", &f.segmentation_every);
+  y.Read("frontend.carried_mask_growth_px", &f.carried_mask_growth_px);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "dropd/system/perception_config.h"
@@ -28,6 +29,11 @@ void ReadRunBlock(const YamlReader& y, RunConfig* c) {
   y.Read("run.pipelined", &c->pipelined);
   y.Read("run.flush_every_frames", &c->flush_every_frames);
   if (c->flush_every_frames < 1) throw ConfigError("run.flush_every_frames", "must be >= 1");
+  y.Read("run.live", &c->live);
+  y.Read("run.live_rate", &c->live_rate);
+  if (!(c->live_rate >= 0.0) || !std::isfinite(c->live_rate)) {
+    throw ConfigError("run.live_rate", "must be a finite number >= 0 (0 = as fast as the source)");
+  }
 }
 
 }  // namespace
@@ -74,7 +80,11 @@ nlohmann::json RunConfigToJson(const RunConfig& c) {
   nlohmann::json j;
   j["dataset"] = c.dataset;
   j["config_file"] = c.source_file;
-  j["run"] = {{"start_frame", c.start_frame}, {"max_frames", c.max_frames}, {"pipelined", c.pipelined}};
+  j["run"] = {{"start_frame", c.start_frame},
+              {"max_frames", c.max_frames},
+              {"pipelined", c.pipelined},
+              {"live", c.live},
+              {"live_rate", c.live_rate}};
   if (c.camera) j["camera"] = c.camera->ToString();
   j["depth"] = {{"model", c.depth.model},
                 {"scaling", c.depth.scaling.strategy},
@@ -92,7 +102,9 @@ nlohmann::json RunConfigToJson(const RunConfig& c) {
   j["segmentation"] = {{"model", c.segmentation.model}};
   j["masking"] = {{"dynamic_classes", c.masking.dynamic_classes},
                   {"dilation_radius_px", c.masking.dilation_radius_px}};
-  j["frontend"] = {{"num_threads", c.frontend.num_threads}};
+  j["frontend"] = {{"num_threads", c.frontend.num_threads},
+                   {"segmentation_every", c.frontend.segmentation_every},
+                   {"carried_mask_growth_px", c.frontend.carried_mask_growth_px}};
   const auto& s = c.slam;
   j["slam"] = {{"threaded", s.threaded},
                {"depth_scale_mode", slam::DepthScaleModeName(s.tracking.depth_scale.mode)},

@@ -31,6 +31,12 @@ struct RunConfig {
   std::size_t max_frames = 0;              // run.max_frames, 0 = all
   bool pipelined = true;                   // run.pipelined: front end of frame t+1 overlaps tracking of t
   int flush_every_frames = 100;            // run.flush_every_frames: rewrite trajectories periodically
+  // run.live: frames arrive at their own pace and the pipeline drops frames instead of queueing
+  // when it falls behind (a camera's situation); false processes every frame (offline).
+  bool live = false;
+  // run.live_rate: live replay speed of a recorded sequence as a multiple of its timestamps' rate
+  // (1 = real time, 2 = twice as fast); 0 = as fast as the source delivers (a camera's own rate).
+  double live_rate = 1.0;
 
   // depth.model may also be "simulated" or "simulated:<preset>" (the simulator's error model).
   perception::DepthEstimatorOptions depth;

@@ -141,6 +141,16 @@ void ReadMotionCheck(const YamlReader& y, slam::MotionConsistencyOptions* m) {
   y.Read(p + "prior_margin", &m->prior_margin);
 }
 
+void ReadFrameRefinement(const YamlReader& y, slam::FrameRefinementOptions* f) {
+  const std::string p = "slam.frame_refinement.";
+  y.Read(p + "enabled", &f->enabled);
+  y.Read(p + "delay_keyframes", &f->delay_keyframes);
+  y.Read(p + "max_pending_frames", &f->max_pending_frames);
+  y.Read(p + "use_depth", &f->use_depth);
+  y.Read(p + "min_inlier_ratio", &f->min_inlier_ratio);
+  y.Read(p + "max_shift_m", &f->max_shift_m);
+}
+
 void ReadPlaceRecognition(const YamlReader& y, slam::SystemOptions* s) {
   y.Read("slam.relocalisation", &s->relocalisation);
   y.Read("slam.relocaliser.max_candidates", &s->relocaliser.max_candidates);
@@ -195,6 +205,7 @@ void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options) {
   ReadDepthNoise(yaml, &options->depth_noise, &options->tracking.depth_reliability);
   ReadPlaceRecognition(yaml, options);
   ReadMotionCheck(yaml, &options->tracking.motion_check);
+  ReadFrameRefinement(yaml, &options->tracking.frame_refinement);
   yaml.Read("slam.tracking.new_map_after_lost_frames", &options->tracking.new_map_after_lost_frames);
   options->Check();
 }

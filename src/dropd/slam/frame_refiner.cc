@@ -1,0 +1,111 @@
+#include "dropd/slam/frame_refiner.h"
+
+#include <cmath>
+
+#include "dropd/core/assert.h"
+#include "dropd/core/errors.h"
+#include "dropd/slam/keyframe.h"
+#include "dropd/slam/map_point.h"
+
+namespace dropd::slam {
+namespace {
+
+// A merged point lives on in the one that replaced it.
+MapPoint* Resolve(MapPoint* point) {
+  while (point != nullptr && point->replaced_by() != nullptr) point = point->replaced_by();
+  return point != nullptr && !point->IsBad() ? point : nullptr;
+}
+
+}  // namespace
+
+void FrameRefinementOptions::Check() const {
+  if (max_pending_frames < 1) {
+    throw ConfigError("slam.frame_refinement.max_pending_frames", "must be >= 1");
+  }
+  if (delay_keyframes < 0)
+    throw ConfigError("slam.frame_refinement.delay_keyframes", "must be >= 0");
+  if (!(min_inlier_ratio >= 0.0 && min_inlier_ratio <= 1.0)) {
+    throw ConfigError("slam.frame_refinement.min_inlier_ratio", "must be in [0, 1]");
+  }
+  if (!(max_shift_m > 0.0))
+    throw ConfigError("slam.frame_refinement.max_shift_m", "must be positive");
+}
+
+FrameRefiner::FrameRefiner(const FrameRefinementOptions& options, const PoseOptimizer* optimizer)
+    : options_(options), optimizer_(optimizer) {
+  DROPD_ASSERT(optimizer_ != nullptr, "FrameRefiner needs a pose optimizer");
+}
+
+void FrameRefiner::Add(std::size_t record_index, std::size_t keyframes_created,
+                       std::vector<StoredMatch> matches, bool is_keyframe) {
+  if (!options_.enabled) return;
+  pending_.push_back({record_index, keyframes_created, std::move(matches), is_keyframe});
+  ++added_;
+}
+
+int FrameRefiner::RefineDue(std::size_t keyframes_created, std::vector<TrajectoryRecord>* records) {
+  int replaced = 0;
+  const auto delay = static_cast<std::size_t>(options_.delay_keyframes);
+  const auto max_pending = static_cast<std::size_t>(options_.max_pending_frames);
+  const auto due = [&](const Pending& p) {
+    return keyframes_created >= p.keyframes_created + delay || pending_.size() > max_pending;
+  };
+  while (!pending_.empty() && delay > 0 && due(pending_.front())) {
+    replaced += Refine(pending_.front(), &records->at(pending_.front().record_index));
+    pending_.pop_front();
+  }
+  return replaced;
+}
+
+int FrameRefiner::RefineAll(std::vector<TrajectoryRecord>* records) {
+  int replaced = 0;
+  for (const Pending& pending : pending_)
+    replaced += Refine(pending, &records->at(pending.record_index));
+  pending_.clear();
+  return replaced;
+}
+
+bool FrameRefiner::Refine(const Pending& pending, TrajectoryRecord* record) {
+  if (pending.is_keyframe && record->reference != nullptr && !record->reference->IsBad()) {
+    return false;  // a live keyframe: bundle adjustment owns its pose
+  }
+  if (record->reference == nullptr || pending.matches.size() < 3) {
+    ++skipped_;
+    return false;
+  }
+  std::vector<PoseObservation> observations;
+  observations.reserve(pending.matches.size());
+  for (const StoredMatch& match : pending.matches) {
+    const MapPoint* point = Resolve(match.point);
+    if (point == nullptr) continue;
+    PoseObservation obs;
+    obs.point_world = point->position();
+    obs.pixel = Vec2d(match.x, match.y);
+    obs.inv_sigma2_px = match.inv_sigma2_px;
+    if (options_.use_depth && match.depth > 0.0f) {
+      obs.depth = match.depth;
+      obs.inv_sigma_depth = match.inv_sigma_depth;
+    }
+    observations.push_back(obs);
+  }
+  const Rigid3d T_cam_world_ref = record->reference->ResolvedT_cam_world();
+  const Rigid3d initial = record->T_cam_ref * T_cam_world_ref;
+  const double needed = options_.min_inlier_ratio * static_cast<double>(pending.matches.size());
+  if (static_cast<double>(observations.size()) < needed) {
+    ++rejected_;
+    return false;
+  }
+  const PoseOptimizationResult result = optimizer_->Optimize(initial, observations);
+  const double shift =
+      (result.T_cam_world.Inverse().translation() - initial.Inverse().translation()).norm();
+  if (!result.T_cam_world.IsFinite() || result.num_inliers < needed ||
+      !(shift < options_.max_shift_m)) {
+    ++rejected_;
+    return false;
+  }
+  record->T_cam_ref = result.T_cam_world * T_cam_world_ref.Inverse();
+  ++refined_;
+  return true;
+}
+
+}  // namespace dropd::slam

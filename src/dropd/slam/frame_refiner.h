@@ -1,0 +1,93 @@
+#pragma once
+
+// Frames follow the map, not only their keyframe. A frame's pose is stored relative to its
+// reference keyframe, so bundle adjustment and loop closure move it rigidly with that keyframe;
+// but the map points it was tracked against are often young (placed by one keyframe from the
+// network's depth) and get corrected afterwards by multi-view bundle adjustment. The refiner keeps
+// each tracked frame's inlier matches for a while and re-solves its pose against the corrected
+// points once local mapping has had time to settle them (a few keyframes later), then forgets the
+// matches, so memory stays bounded by the delay. On structured network depth the keyframes were
+// 2-3x more accurate than the frames between them (docs/results.md), which this closes.
+
+#include <cstddef>
+#include <deque>
+#include <vector>
+
+#include "dropd/core/types.h"
+#include "dropd/slam/pose_optimizer.h"
+#include "dropd/slam/trajectory_record.h"
+
+namespace dropd::slam {
+
+class MapPoint;
+
+struct FrameRefinementOptions {
+  bool enabled = true;
+  // A frame is re-solved when this many keyframes were created after it: by then local BA has
+  // refined the points it matched. 0 = only when the run finishes (memory then grows with the
+  // run: ~20 bytes per match, ~10 kB per frame).
+  int delay_keyframes = 5;
+  // ... or when more than this many frames wait, the oldest first: a camera revisiting mapped
+  // space creates no keyframes for a long time, and memory must stay bounded (~10 kB per frame).
+  int max_pending_frames = 300;
+  // Keep each match's depth prior (with the sigma_d it was tracked with) in the re-solve; off =
+  // reprojection only, the pose then comes from the map's geometry alone.
+  bool use_depth = true;
+  // The refined pose replaces the tracked one only if at least this share of the stored matches
+  // are still inliers and the pose moved less than max_shift_m; otherwise the map around the frame
+  // changed too much (culling, a failed merge) to trust the new pose over the tracked one.
+  double min_inlier_ratio = 0.5;
+  double max_shift_m = 0.2;
+
+  void Check() const;
+};
+
+// One inlier match of a tracked frame, as it entered the frame's final pose optimisation.
+struct StoredMatch {
+  MapPoint* point = nullptr;
+  float x = 0.0f;  // undistorted pixel
+  float y = 0.0f;
+  float inv_sigma2_px = 1.0f;
+  float depth = 0.0f;  // 0 = no depth prior
+  float inv_sigma_depth = 0.0f;
+};
+
+class FrameRefiner {
+ public:
+  FrameRefiner(const FrameRefinementOptions& options, const PoseOptimizer* optimizer);
+
+  // Keeps the matches of records[record_index], created when `keyframes_created` keyframes existed.
+  // A frame that became a keyframe is re-solved only if that keyframe was culled by then: culling
+  // freezes it relative to its parent, and bundle adjustment no longer moves it.
+  void Add(std::size_t record_index, std::size_t keyframes_created,
+           std::vector<StoredMatch> matches, bool is_keyframe = false);
+  // Re-solves the frames that are due (or all of them) and forgets their matches; requires the map
+  // lock. Returns how many poses were replaced.
+  int RefineDue(std::size_t keyframes_created, std::vector<TrajectoryRecord>* records);
+  int RefineAll(std::vector<TrajectoryRecord>* records);
+
+  std::size_t pending() const { return pending_.size(); }
+  int refined() const { return refined_; }
+  int rejected() const { return rejected_; }
+  int skipped() const { return skipped_; }  // no reference keyframe or under 3 matches
+  int added() const { return added_; }
+
+ private:
+  struct Pending {
+    std::size_t record_index = 0;
+    std::size_t keyframes_created = 0;
+    std::vector<StoredMatch> matches;
+    bool is_keyframe = false;
+  };
+  bool Refine(const Pending& pending, TrajectoryRecord* record);
+
+  FrameRefinementOptions options_;
+  const PoseOptimizer* optimizer_;
+  std::deque<Pending> pending_;
+  int refined_ = 0;
+  int rejected_ = 0;
+  int skipped_ = 0;
+  int added_ = 0;
+};
+
+}  // namespace dropd::slam

@@ -1,0 +1,42 @@
+// Tracker: frames handed to the frame refiner (frame_refiner.h), kept apart from tracker.cc's
+// matching and keyframe logic. Each tracked frame's inlier matches are stored as they entered its
+// last pose optimisation, and frames whose delay has passed are re-solved against the map.
+
+#include <spdlog/spdlog.h>
+
+#include "dropd/slam/map_point.h"
+#include "dropd/slam/tracker.h"
+
+namespace dropd::slam {
+
+void Tracker::KeepForRefinement(const Frame& frame, bool is_keyframe) {
+  if (!options_.frame_refinement.enabled || options_.localization_only) return;
+  const std::size_t keyframes = map_->NumKeyFramesCreated();
+  if (frame.has_pose && records_.back().reference != nullptr) {
+    std::vector<StoredMatch> matches;
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+      MapPoint* mp = frame.map_points[i];
+      if (mp == nullptr || frame.outliers[i]) continue;
+      StoredMatch match;
+      match.point = mp;
+      match.x = static_cast<float>(frame.features->keypoints[i].x());
+      match.y = static_cast<float>(frame.features->keypoints[i].y());
+      match.inv_sigma2_px = static_cast<float>(pyramid_.inv_sigma2[frame.features->levels[i]]);
+      if (options_.pose_depth_residuals && depth_noise_.HasPrior(frame.depths[i])) {
+        match.depth = static_cast<float>(frame.depths[i]);
+        match.inv_sigma_depth = static_cast<float>(1.0 / DepthSigma(frame, static_cast<int>(i)));
+      }
+      matches.push_back(match);
+    }
+    frame_refiner_.Add(records_.size() - 1, keyframes, std::move(matches), is_keyframe);
+  }
+  frame_refiner_.RefineDue(keyframes, &records_);
+}
+
+void Tracker::RefinePendingFrames() {
+  frame_refiner_.RefineAll(&records_);
+  spdlog::debug("frame refinement: {} poses re-solved, {} kept as tracked",
+                frame_refiner_.refined(), frame_refiner_.rejected());
+}
+
+}  // namespace dropd::slam
