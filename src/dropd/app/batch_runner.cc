@@ -54,16 +54,6 @@ std::string JoinArgs(const std::vector<std::string>& argv) {
   return joined;
 }
 
-std::optional<nlohmann::json> ReadJson(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    return std::nullopt;
-  }
-}
-
 }  // namespace
 
 int SpawnAndWait(const std::vector<std::string>& argv, const fs::path& stdout_file,
@@ -145,7 +135,7 @@ BatchRunner::BatchRunner(Options options) : options_(std::move(options)) {
 }
 
 bool BatchRunner::IsDone(const fs::path& out_dir) {
-  return fs::exists(out_dir / kDoneMarker) && ReadJson(out_dir / "metrics.json").has_value();
+  return fs::exists(out_dir / kDoneMarker) && ReadJsonFile(out_dir / "metrics.json").has_value();
 }
 
 std::string ApplyConfigOverrides(const fs::path& base_config,
@@ -182,7 +172,7 @@ BatchJobResult BatchRunner::RunOne(const BatchJob& job) const {
   if (options_.resume && IsDone(job.out_dir)) {
     result.status = BatchJobResult::Status::kSkipped;
     result.exit_code = 0;
-    result.metrics = *ReadJson(job.out_dir / "metrics.json");
+    result.metrics = *ReadJsonFile(job.out_dir / "metrics.json");
     return result;
   }
   fs::create_directories(job.out_dir);
@@ -207,7 +197,7 @@ BatchJobResult BatchRunner::RunOne(const BatchJob& job) const {
   }
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const auto metrics = ReadJson(job.out_dir / "metrics.json");
+  const auto metrics = ReadJsonFile(job.out_dir / "metrics.json");
   if (result.error.empty() && result.exit_code != 0) {
     result.error = "dropd run exited with status " + std::to_string(result.exit_code);
   } else if (result.error.empty() && !metrics) {
@@ -268,6 +258,16 @@ std::vector<BatchJobResult> BatchRunner::Run(
   for (std::size_t w = 0; w < workers; ++w) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
   return results;
+}
+
+std::optional<nlohmann::json> ReadJsonFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
 }
 
 }  // namespace dropd::app

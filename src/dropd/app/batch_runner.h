@@ -12,6 +12,7 @@
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,10 @@ int SpawnAndWait(const std::vector<std::string>& argv, const std::filesystem::pa
 // ConfigError for an unreadable base file.
 std::string ApplyConfigOverrides(const std::filesystem::path& base_config,
                                  const std::map<std::string, std::string>& overrides);
+
+// The JSON document in `path`; nullopt when it is missing or unreadable (a job that died while
+// writing it), which callers treat as "not done".
+std::optional<nlohmann::json> ReadJsonFile(const std::filesystem::path& path);
 
 // ATE RMSE (se3 or sim3, metres) of a metrics.json; NaN when the run had no evaluation.
 double MetricsAte(const nlohmann::json& metrics, const std::string& alignment);

@@ -23,16 +23,6 @@ namespace fs = std::filesystem;
 // takes a few seconds, an unreachable controller never ends.
 constexpr int kMaxSqueueFailures = 6;
 
-std::optional<nlohmann::json> ReadJsonFile(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    return std::nullopt;
-  }
-}
-
 std::string FirstLine(const fs::path& path) {
   std::ifstream in(path);
   std::string line;
