@@ -70,15 +70,6 @@ std::optional<std::string> FindChromium() {
   return std::nullopt;
 }
 
-TEST(ReportPartsTest, Base64KnownAnswers) {
-  using app::Base64Encode;
-  EXPECT_EQ(Base64Encode({}), "");
-  EXPECT_EQ(Base64Encode({'M'}), "TQ==");
-  EXPECT_EQ(Base64Encode({'M', 'a'}), "TWE=");
-  EXPECT_EQ(Base64Encode({'M', 'a', 'n'}), "TWFu");
-  EXPECT_EQ(Base64Encode({0xff, 0xfe, 0x00, 0x01}), "//4AAQ==");
-}
-
 TEST(ReportPartsTest, EscapesMarkup) {
   EXPECT_EQ(app::HtmlEscape("a<b>&\"c\""), "a&lt;b&gt;&amp;&quot;c&quot;");
 }

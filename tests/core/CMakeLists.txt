@@ -1,5 +1,6 @@
 dropd_add_test_suite(dropd_core_tests
   SOURCES
+    base64_test.cc
     bounded_queue_test.cc
     camera_test.cc
     lie_test.cc

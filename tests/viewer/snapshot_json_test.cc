@@ -8,11 +8,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "dropd/viewer/base64.h"
 #include "dropd/viewer/frame_painter.h"
 #include "dropd/viewer/snapshot_json.h"
 
@@ -132,14 +132,6 @@ TEST(FramePainterTest, DrawsKeypointsByKind) {
   const cv::Vec3b on_cross = picture.at<cv::Vec3b>(10, 55);            // centre of the dropped one
   EXPECT_GT(on_cross[2], on_cross[1] + 80);                            // red
   EXPECT_EQ(s.image.at<cv::Vec3b>(24, 43), cv::Vec3b(128, 128, 128));  // input untouched
-}
-
-TEST(Base64Test, KnownAnswers) {
-  EXPECT_EQ(Base64Encode({}), "");
-  EXPECT_EQ(Base64Encode({'M'}), "TQ==");
-  EXPECT_EQ(Base64Encode({'M', 'a'}), "TWE=");
-  EXPECT_EQ(Base64Encode({'M', 'a', 'n'}), "TWFu");
-  EXPECT_EQ(Base64Encode({0xff, 0xfe, 0x00, 0x01}), "//4AAQ==");
 }
 
 }  // namespace

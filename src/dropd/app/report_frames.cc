@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dropd/core/base64.h"
 #include "dropd/core/errors.h"
 #include "dropd/core/statistics.h"
 #include "dropd/frontend/feature_visualization.h"
@@ -121,34 +122,6 @@ void ReportFrameSampler::Offer(const frontend::FeatureFrame& features, const io:
                   std::to_string(features.num_without_depth) + " without depth";
   image.base64 = Base64Encode(bytes);
   images_.push_back(std::move(image));
-}
-
-std::string Base64Encode(const std::vector<unsigned char>& bytes) {
-  static constexpr char kAlphabet[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (bytes[i] << 16) | (bytes[i + 1] << 8) | bytes[i + 2];
-    out += kAlphabet[(v >> 18) & 63];
-    out += kAlphabet[(v >> 12) & 63];
-    out += kAlphabet[(v >> 6) & 63];
-    out += kAlphabet[v & 63];
-  }
-  if (i + 1 == bytes.size()) {
-    const unsigned v = bytes[i] << 16;
-    out += kAlphabet[(v >> 18) & 63];
-    out += kAlphabet[(v >> 12) & 63];
-    out += "==";
-  } else if (i + 2 == bytes.size()) {
-    const unsigned v = (bytes[i] << 16) | (bytes[i + 1] << 8);
-    out += kAlphabet[(v >> 18) & 63];
-    out += kAlphabet[(v >> 12) & 63];
-    out += kAlphabet[(v >> 6) & 63];
-    out += '=';
-  }
-  return out;
 }
 
 }  // namespace dropd::app

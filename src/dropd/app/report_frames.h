@@ -54,7 +54,4 @@ class ReportFrameSampler {
   std::vector<ReportImage> images_;
 };
 
-// Standard base64 (RFC 4648, with padding).
-std::string Base64Encode(const std::vector<unsigned char>& bytes);
-
 }  // namespace dropd::app

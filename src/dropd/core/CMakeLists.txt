@@ -1,5 +1,6 @@
 dropd_add_layer(core
   SOURCES
+    base64.cc
     camera_presets.cc
     logging.cc
     pinhole_camera.cc

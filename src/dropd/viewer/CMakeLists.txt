@@ -29,7 +29,6 @@ add_custom_command(
 
 dropd_add_layer(viewer
   SOURCES
-    base64.cc
     bind_probe.cc
     frame_painter.cc
     live_viewer.cc

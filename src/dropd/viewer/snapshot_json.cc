@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "dropd/viewer/base64.h"
+#include "dropd/core/base64.h"
 #include "dropd/viewer/frame_painter.h"
 
 namespace dropd::viewer {

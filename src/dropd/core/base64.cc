@@ -1,6 +1,6 @@
-#include "dropd/viewer/base64.h"
+#include "dropd/core/base64.h"
 
-namespace dropd::viewer {
+namespace dropd {
 
 std::string Base64Encode(const std::vector<std::uint8_t>& bytes) {
   static constexpr char kAlphabet[] =
@@ -26,4 +26,4 @@ std::string Base64Encode(const std::vector<std::uint8_t>& bytes) {
   return out;
 }
 
-}  // namespace dropd::viewer
+}  // namespace dropd
