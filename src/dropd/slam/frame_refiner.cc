@@ -69,10 +69,7 @@ bool FrameRefiner::Refine(const Pending& pending, TrajectoryRecord* record) {
   if (pending.is_keyframe && record->reference != nullptr && !record->reference->IsBad()) {
     return false;  // a live keyframe: bundle adjustment owns its pose
   }
-  if (record->reference == nullptr || pending.matches.size() < 3) {
-    ++skipped_;
-    return false;
-  }
+  if (record->reference == nullptr || pending.matches.size() < 3) return false;
   std::vector<PoseObservation> observations;
   observations.reserve(pending.matches.size());
   for (const StoredMatch& match : pending.matches) {

@@ -69,7 +69,6 @@ class FrameRefiner {
   std::size_t pending() const { return pending_.size(); }
   int refined() const { return refined_; }
   int rejected() const { return rejected_; }
-  int skipped() const { return skipped_; }  // no reference keyframe or under 3 matches
   int added() const { return added_; }
 
  private:
@@ -86,7 +85,6 @@ class FrameRefiner {
   std::deque<Pending> pending_;
   int refined_ = 0;
   int rejected_ = 0;
-  int skipped_ = 0;
   int added_ = 0;
 };
 

@@ -213,22 +213,27 @@ bool Tracker::TrackReferenceKeyFrame(Frame& frame) {
   return OptimizePose(frame) >= options_.min_reference_inliers;
 }
 
+PoseObservation Tracker::MatchObservation(const Frame& frame, int i) const {
+  PoseObservation obs;
+  obs.point_world = frame.map_points[i]->position();
+  obs.pixel = frame.features->keypoints[i];
+  obs.inv_sigma2_px = pyramid_.inv_sigma2[frame.features->levels[i]];
+  if (options_.pose_depth_residuals && depth_noise_.HasPrior(frame.depths[i])) {
+    obs.depth = frame.depths[i];
+    obs.inv_sigma_depth = 1.0 / DepthSigma(frame, i);
+  }
+  return obs;
+}
+
 int Tracker::OptimizePose(Frame& frame) {
   std::vector<PoseObservation> observations;
   std::vector<int> indices;
   for (std::size_t i = 0; i < frame.size(); ++i) {
     MapPoint* mp = frame.map_points[i];
     if (mp == nullptr) continue;
-    PoseObservation obs;
-    obs.point_world = mp->position();
-    obs.pixel = frame.features->keypoints[i];
-    obs.inv_sigma2_px = pyramid_.inv_sigma2[frame.features->levels[i]];
+    PoseObservation obs = MatchObservation(frame, static_cast<int>(i));
     if (depth_noise_.options().point_uncertainty_in_tracking) {
       obs.inv_sigma2_px = 1.0 / (1.0 / obs.inv_sigma2_px + PointPixelVariance(*mp, frame));
-    }
-    if (options_.pose_depth_residuals && depth_noise_.HasPrior(frame.depths[i])) {
-      obs.depth = frame.depths[i];
-      obs.inv_sigma_depth = 1.0 / DepthSigma(frame, static_cast<int>(i));
     }
     observations.push_back(obs);
     indices.push_back(static_cast<int>(i));

@@ -62,6 +62,9 @@ class Tracker {
   void UpdateLocalPoints(const Frame& frame);
   int MatchLocalPoints(Frame& frame);
   int OptimizePose(Frame& frame);
+  // Match i of `frame` (map point set) as pose optimisation sees it: the keypoint with its level's
+  // pixel variance and, when used, its depth with sigma_d. Tracking and the frame refiner share it.
+  PoseObservation MatchObservation(const Frame& frame, int i) const;
   // Depth handling (tracker_depth.cc): scale correction, the per-keypoint sigma_d of the frame,
   // and the online reliability estimate that feeds it. UpdateDepth re-optimises the pose when
   // either changed.

@@ -17,15 +17,14 @@ void Tracker::KeepForRefinement(const Frame& frame, bool is_keyframe) {
     for (std::size_t i = 0; i < frame.size(); ++i) {
       MapPoint* mp = frame.map_points[i];
       if (mp == nullptr || frame.outliers[i]) continue;
+      const PoseObservation obs = MatchObservation(frame, static_cast<int>(i));
       StoredMatch match;
       match.point = mp;
-      match.x = static_cast<float>(frame.features->keypoints[i].x());
-      match.y = static_cast<float>(frame.features->keypoints[i].y());
-      match.inv_sigma2_px = static_cast<float>(pyramid_.inv_sigma2[frame.features->levels[i]]);
-      if (options_.pose_depth_residuals && depth_noise_.HasPrior(frame.depths[i])) {
-        match.depth = static_cast<float>(frame.depths[i]);
-        match.inv_sigma_depth = static_cast<float>(1.0 / DepthSigma(frame, static_cast<int>(i)));
-      }
+      match.x = static_cast<float>(obs.pixel.x());
+      match.y = static_cast<float>(obs.pixel.y());
+      match.inv_sigma2_px = static_cast<float>(obs.inv_sigma2_px);
+      match.depth = static_cast<float>(obs.depth);
+      match.inv_sigma_depth = static_cast<float>(obs.inv_sigma_depth);
       matches.push_back(match);
     }
     frame_refiner_.Add(records_.size() - 1, keyframes, std::move(matches), is_keyframe);
