@@ -53,12 +53,11 @@ void YoloSegmenterOptions::Check() const {
 YoloSegmenter::YoloSegmenter(Options options) : options_(std::move(options)) {
   options_.Check();
   backend_ = MakeInferenceBackend(options_.backend);
-  LoadModel();
+  std::optional<OnnxModelInfo> info = LoadModel();
   // Only ONNX files carry exporter metadata; TorchScript files are named by their file name.
-  const bool onnx = backend_->Name() == "opencv";
-  family_ =
-      IdentifyYoloModel(options_.model_path, onnx ? ReadOnnxModelInfo(options_.model_path).metadata
-                                                  : std::map<std::string, std::string>{});
+  if (!info && backend_->Name() == "opencv") info = ReadOnnxModelInfo(options_.model_path);
+  family_ = IdentifyYoloModel(options_.model_path,
+                              info ? info->metadata : std::map<std::string, std::string>{});
   CheckYoloSegmentationTask(options_.model_path, family_);
   InspectInput();
   layout_.num_classes = options_.num_classes;
@@ -88,15 +87,15 @@ YoloSegmenter::~YoloSegmenter() = default;
 // segmentation.input_width/height name the network size. A TorchScript model takes it as it is;
 // an ONNX file with its size baked in (DropD's YOLOv8n-seg at 640x640) is rewritten in memory for
 // the requested size, so no resized copy has to be prepared by hand.
-void YoloSegmenter::LoadModel() {
+std::optional<OnnxModelInfo> YoloSegmenter::LoadModel() {
   const std::string& path = options_.model_path;
   auto* dnn = dynamic_cast<OpencvDnnBackend*>(backend_.get());
   const cv::Size wanted(options_.input_width, options_.input_height);
   if (dnn == nullptr || wanted.width == 0) {
     backend_->Load(path);
-    return;
+    return std::nullopt;
   }
-  const OnnxModelInfo info = ReadOnnxModelInfo(path);
+  OnnxModelInfo info = ReadOnnxModelInfo(path);
   const auto& s = info.inputs.size() == 1 ? info.inputs[0].shape : std::vector<int64_t>{};
   const bool nhwc = s.size() == 4 && s[3] == kImageChannels;
   const cv::Size declared = s.size() != 4 ? cv::Size()
@@ -104,7 +103,7 @@ void YoloSegmenter::LoadModel() {
                                    : cv::Size(static_cast<int>(s[3]), static_cast<int>(s[2]));
   if (declared.width <= 0 || declared.height <= 0 || declared == wanted) {
     backend_->Load(path);  // dynamic input (sized in InspectInput) or already the wanted size
-    return;
+    return info;
   }
   const Stopwatch timer;
   YoloResizeOptions resize;
@@ -118,6 +117,7 @@ void YoloSegmenter::LoadModel() {
       "segmentation 'yolo': rewrote {} in memory for segmentation.input_width/height: {} "
       "({:.0f} ms)",
       path, resized.Summary(), rewrite_ms);
+  return info;
 }
 
 void YoloSegmenter::InspectInput() {

@@ -11,11 +11,13 @@
 // class score and per-class NMS.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "dropd/perception/inference_backend.h"
 #include "dropd/perception/instance_segmenter.h"
+#include "dropd/perception/onnx_model_info.h"
 #include "dropd/perception/yolo_decoder.h"
 #include "dropd/perception/yolo_model_family.h"
 
@@ -61,7 +63,9 @@ class YoloSegmenter : public InstanceSegmenter {
   const YoloModelFamily& family() const { return family_; }
 
  private:
-  void LoadModel();
+  // Loads the network, resized in memory when asked (see the .cc); returns the ONNX file's parsed
+  // header when it had to read it to decide, so the caller does not parse the file again.
+  std::optional<OnnxModelInfo> LoadModel();
   void InspectInput();
   void InspectOutputs(const std::vector<cv::Mat>& outputs);
   std::vector<cv::Mat> RunNetwork(const cv::Mat& bgr, const Letterbox& box);
