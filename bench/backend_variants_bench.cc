@@ -42,6 +42,7 @@ struct Args {
 struct Variant {
   std::string name;
   std::string config;
+  dropd::RunConfig resolved;  // the base flags with `config` layered over the base config
 };
 
 Variant ParseVariant(const std::string& text) {
@@ -50,7 +51,7 @@ Variant ParseVariant(const std::string& text) {
     throw dropd::ConfigError("--variant",
                              "expected NAME=CONFIG.yaml (CONFIG may be empty), got '" + text + "'");
   }
-  return {text.substr(0, eq), text.substr(eq + 1)};
+  return {text.substr(0, eq), text.substr(eq + 1), {}};
 }
 
 // The variant's keys over the base config's, so a variant file names only what it changes.
@@ -63,14 +64,28 @@ YAML::Node Merge(YAML::Node base, const YAML::Node& over) {
   return base;
 }
 
-std::string LayeredConfig(const std::string& base, const Variant& variant) {
-  if (base.empty() || variant.config.empty()) return variant.config.empty() ? base : variant.config;
-  const YAML::Node merged = Merge(YAML::LoadFile(base), YAML::LoadFile(variant.config));
+// Resolved before the front end runs, so that a bad variant file fails in seconds, not after the
+// network has gone over the whole sequence; the merged file lives only while it is read.
+dropd::RunConfig ResolveVariant(dropd::app::RunFlags flags, const Variant& variant) {
+  if (flags.config.empty() || variant.config.empty()) {
+    if (!variant.config.empty()) flags.config = variant.config;
+    return dropd::app::ResolveRunConfig(flags);
+  }
+  const YAML::Node merged = Merge(YAML::LoadFile(flags.config), YAML::LoadFile(variant.config));
   const auto path =
       std::filesystem::temp_directory_path() /
       ("backend_variants_" + std::to_string(::getpid()) + "_" + variant.name + ".yaml");
   std::ofstream(path) << merged << "\n";
-  return path.string();
+  flags.config = path.string();
+  dropd::RunConfig config;
+  try {
+    config = dropd::app::ResolveRunConfig(flags);
+  } catch (...) {
+    std::filesystem::remove(path);
+    throw;
+  }
+  std::filesystem::remove(path);
+  return config;
 }
 
 double Rmse(const dropd::io::Trajectory& gt, const dropd::io::Trajectory& est,
@@ -87,9 +102,7 @@ double Rmse(const dropd::io::Trajectory& gt, const dropd::io::Trajectory& est,
 void RunVariant(const Args& args, const Variant& variant,
                 const std::vector<dropd::frontend::FeatureFrame>& frames,
                 const dropd::io::Trajectory& gt) {
-  dropd::app::RunFlags flags = args.run;
-  flags.config = LayeredConfig(args.run.config, variant);
-  dropd::RunConfig config = dropd::app::ResolveRunConfig(flags);
+  dropd::RunConfig config = variant.resolved;
   config.slam.threaded = false;
   dropd::app::Pipeline pipeline(config);
   auto& slam = pipeline.slam();
@@ -118,7 +131,8 @@ void RunVariant(const Args& args, const Variant& variant,
 int Run(const Args& args) {
   std::vector<Variant> variants;
   for (const auto& text : args.variants) variants.push_back(ParseVariant(text));
-  if (variants.empty()) variants.push_back({"base", ""});
+  if (variants.empty()) variants.push_back({"base", "", {}});
+  for (Variant& variant : variants) variant.resolved = ResolveVariant(args.run, variant);
   dropd::RunConfig base = dropd::app::ResolveRunConfig(args.run);
   base.slam.threaded = false;
   dropd::app::Pipeline pipeline(base);
@@ -127,8 +141,11 @@ int Run(const Args& args) {
   const auto gt = dropd::io::ReadTumTrajectory(*gt_path);
   const dropd::Stopwatch watch;
   std::vector<dropd::frontend::FeatureFrame> frames;
-  while (auto input = pipeline.reader().Next())
+  while (base.max_frames == 0 || frames.size() < base.max_frames) {
+    auto input = pipeline.reader().Next();
+    if (!input) break;
     frames.push_back(pipeline.frontend().Process(*input));
+  }
   std::printf("## backend_variants_bench: %s\n\n%zu frames, front end (%s) %.1f s\n\n",
               args.run.dataset.c_str(), frames.size(), pipeline.depth_name().c_str(),
               watch.ElapsedSeconds());
