@@ -50,3 +50,14 @@ slam:
     mode: raw                # the network's metric output as is (the paper's "Original")
   loop:
     enabled: true            # ORB-SLAM3's loop closing
+  # DropD's back-end additions off, as in ORB-SLAM3's RGB-D mode: keyframes when tracking < 75 % of
+  # the reference's points, frames keep their tracked poses, keyframes are culled once three others
+  # see their points, and the final map is not rescaled to the network.
+  tracking:
+    keyframe_tracked_ratio_predicted: 0.75
+  frame_refinement:
+    enabled: false
+  mapping:
+    redundant_min_observers_predicted: 3
+  scale_anchor:
+    enabled: false

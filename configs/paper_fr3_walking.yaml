@@ -40,3 +40,14 @@ slam:
     mode: raw                # the paper's "Original" column: metric output as is
   loop:
     enabled: true
+  # DropD's back-end additions off, as in ORB-SLAM3's RGB-D mode: keyframes when tracking < 75 % of
+  # the reference's points, frames keep their tracked poses, keyframes are culled once three others
+  # see their points, and the final map is not rescaled to the network.
+  tracking:
+    keyframe_tracked_ratio_predicted: 0.75
+  frame_refinement:
+    enabled: false
+  mapping:
+    redundant_min_observers_predicted: 3
+  scale_anchor:
+    enabled: false

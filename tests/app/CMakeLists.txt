@@ -9,19 +9,23 @@ dropd_add_test_suite(dropd_app_tests
     dropd_cli.cc
     dynamic_masks_run_test.cc
     eval_command_test.cc
+    frames_csv_writer_test.cc
     hostile_input_test.cc
     image_folder_run_test.cc
     live_run_test.cc
     model_command_test.cc
+    motion_check_run_test.cc
     paper_configs_test.cc
     photo_place_recognition_test.cc
     relocalisation_test.cc
     report_test.cc
+    run_outputs_test.cc
     run_signal_test.cc
     slurm_batch_test.cc
     speed_benchmark_test.cc
     structured_depth_run_test.cc
     suite_benchmark_test.cc
+    timing_series_test.cc
   LIBS
     dropd::app
     dropd::eval

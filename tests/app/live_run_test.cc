@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
+#include <vector>
 
 #include "app/dropd_cli.h"
 #include "common/test_env.h"
@@ -52,24 +53,27 @@ TEST(LiveRunTest, SlowTrackingDropsFramesAndCountsThem) {
   hooks.tracked = [](const frontend::FeatureFrame&, const slam::TrackingResult&) {
     std::this_thread::sleep_for(kSlowTracking);
   };
+  std::vector<app::FrameLog> frames;  // RunSession keeps none
+  hooks.logged = [&frames](const app::FrameLog& f) { frames.push_back(f); };
   const app::RunResult run = app::RunSession(pipeline, config, hooks);
+  EXPECT_EQ(run.frames.frames(), frames.size());
   ASSERT_TRUE(run.live.has_value());
   const app::LiveStats& live = *run.live;
   EXPECT_EQ(live.frames_in, static_cast<std::size_t>(kFrames));
   EXPECT_GT(live.frames_dropped, 0u);
-  EXPECT_EQ(live.frames_processed, run.frames.size());
+  EXPECT_EQ(live.frames_processed, frames.size());
   EXPECT_EQ(live.frames_in, live.frames_processed + live.frames_dropped);
   EXPECT_GT(live.sustained_fps, 0.0);
   // Processed frames keep their sequence indices, increasing with gaps where frames were dropped.
-  for (std::size_t i = 1; i < run.frames.size(); ++i) {
-    EXPECT_GT(run.frames[i].index, run.frames[i - 1].index);
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    EXPECT_GT(frames[i].index, frames[i - 1].index);
   }
   // The trajectory holds processed frames only, and at least one.
   std::set<Timestamp> processed;
-  for (const app::FrameLog& f : run.frames) processed.insert(f.timestamp);
+  for (const app::FrameLog& f : frames) processed.insert(f.timestamp);
   const io::Trajectory trajectory = pipeline.slam().CameraTrajectory();
   EXPECT_FALSE(trajectory.empty());
-  EXPECT_LE(trajectory.size(), run.frames.size());
+  EXPECT_LE(trajectory.size(), frames.size());
   for (const auto& pose : trajectory)
     EXPECT_TRUE(processed.count(pose.timestamp)) << pose.timestamp;
 }

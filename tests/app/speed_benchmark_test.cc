@@ -7,11 +7,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "app/dropd_cli.h"
 #include "common/test_env.h"
+#include "dropd/app/shipped_config.h"
 #include "dropd/app/speed_benchmark.h"
 #include "dropd/core/errors.h"
 #include "dropd/core/resource_paths.h"
@@ -152,6 +155,56 @@ TEST(SpeedBenchmarkTest, BadFlagsAreNamed) {
   r = dropd::testing::RunDropd("bench speed --dataset x --configs default,nope.yaml", root);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--configs"));
+}
+
+// Changes the current folder for its lifetime (each test is its own process under ctest).
+class ScopedCurrentPath {
+ public:
+  explicit ScopedCurrentPath(const fs::path& folder) : previous_(fs::current_path()) {
+    fs::current_path(folder);
+  }
+  ~ScopedCurrentPath() { fs::current_path(previous_); }
+
+ private:
+  fs::path previous_;
+};
+
+TEST(SpeedBenchmarkTest, DefaultConfigIsFoundFromAnyFolder) {
+  const fs::path elsewhere = dropd::testing::ScratchDir();
+  const ScopedCurrentPath cd(elsewhere);
+  EXPECT_TRUE(fs::equivalent(app::FindShippedConfig("realtime.yaml", "--configs"),
+                             kRealtimeConfig));
+  // An edited copy in the current folder's configs/ comes first.
+  fs::create_directories(elsewhere / "configs");
+  WriteFile(elsewhere / "configs" / "realtime.yaml", "run:\n  max_frames: 3\n");
+  EXPECT_TRUE(fs::equivalent(app::FindShippedConfig("realtime.yaml", "--configs"),
+                             elsewhere / "configs" / "realtime.yaml"));
+  try {
+    app::FindShippedConfig("no_such_config.yaml", "--configs");
+    FAIL() << "a missing default must be refused";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--configs"));
+    EXPECT_THAT(e.what(), HasSubstr((elsewhere / "configs" / "no_such_config.yaml").string()));
+    EXPECT_THAT(e.what(), HasSubstr((fs::path(DROPD_SOURCE_DIR) / "configs" /
+                                     "no_such_config.yaml").lexically_normal().string()));
+  }
+}
+
+// `dropd bench speed` without --configs, started outside the repository: the default
+// configs/realtime.yaml must come from the source tree (it failed with "--configs" before).
+TEST(SpeedBenchmarkTest, DefaultConfigsRunFromAnotherFolder) {
+  const fs::path root = dropd::testing::ScratchDir();
+  ASSERT_EQ(dropd::testing::RenderTinySequence(root, 6).exit_code, 0);
+  const fs::path elsewhere = root / "elsewhere";
+  fs::create_directories(elsewhere);
+  const ScopedCurrentPath cd(elsewhere);  // the child process inherits it
+  const auto r = dropd::testing::RunDropd(
+      "bench speed --dataset " + Quote((root / "seq").string()) +
+          " --depth simulated:dav2 --keypoints orb --masks gt --max-frames 4 --out bench",
+      root);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("| quantity | default | realtime |"));
+  EXPECT_TRUE(fs::exists(elsewhere / "bench" / "results.json"));
 }
 
 // The real thing, shortened: FastDepth + Key.Net + YOLO-seg on 10 frames of the fr1/xyz clip.

@@ -4,7 +4,9 @@ dropd_add_test_suite(dropd_slam_tests
     binary_io_test.cc
     depth_reliability_estimator_test.cc
     depth_scale_estimator_test.cc
+    dominant_motion_initializer_test.cc
     frame_refiner_test.cc
+    map_scale_anchor_test.cc
     structured_depth_test.cc
     keyframe_database_test.cc
     local_bundle_adjuster_test.cc

@@ -40,6 +40,8 @@ struct Outcome {
   double path = 0.0;
   double frozen_ate_sim3 = 0.0;
   int lost = 0;
+  std::size_t keyframes = 0;
+  int culled_keyframes = 0;
 };
 
 double PathLength(const io::Trajectory& t) {
@@ -52,26 +54,37 @@ double PathLength(const io::Trajectory& t) {
 struct Setting {
   bool point_uncertainty = false;
   bool refine_frames = true;  // slam.frame_refinement.enabled (the default)
+  int redundant_min_observers_predicted = LocalMapperOptions{}.redundant_min_observers_predicted;
+  double radius = 0.8;  // m, of the camera's ellipse
+  double yaw_rate = 0.3;
+  int num_points = SyntheticWorldOptions{}.num_points;
+  double keyframe_tracked_ratio = TrackerOptions{}.keyframe_tracked_ratio_predicted;
 };
 
 Outcome RunStructured(const std::string& preset, const Setting& setting = {}) {
   SyntheticWorldOptions world_options;
   world_options.depth_model = StructuredDepth;
   world_options.depth_noise_rel = 0.02;
+  world_options.num_points = setting.num_points;
   SyntheticWorld world(world_options);
-  const io::Trajectory truth = SyntheticWorld::MakeTrajectory(kFrames, 30.0, 0.8, 0.3);
+  const io::Trajectory truth =
+      SyntheticWorld::MakeTrajectory(kFrames, 30.0, setting.radius, setting.yaw_rate);
   SystemOptions options;
   options.loop.enabled = false;
   options.relocalisation = false;
   ApplyDepthPriorPreset(preset, &options.depth_noise, &options.tracking.depth_reliability);
   options.depth_noise.point_uncertainty_in_tracking = setting.point_uncertainty;
   options.tracking.frame_refinement.enabled = setting.refine_frames;
+  options.mapping.redundant_min_observers_predicted = setting.redundant_min_observers_predicted;
+  options.tracking.keyframe_tracked_ratio_predicted = setting.keyframe_tracked_ratio;
   SlamSystem system(options, world.camera(), /*depth_is_sensor=*/false, nullptr);
   Outcome outcome;
   for (int i = 0; i < kFrames; ++i) {
     outcome.lost += system.Track(world.Observe(i, truth[i])).state == TrackingState::kLost;
   }
   system.Finish();
+  outcome.keyframes = system.NumKeyFrames();
+  outcome.culled_keyframes = system.local_mapper().Stats().culled_keyframes;
   eval::AteOptions ate;
   ate.align = eval::AteOptions::kSim3;
   outcome.ate_sim3 = eval::ComputeAte(truth, system.CameraTrajectory(), ate).rmse;
@@ -132,6 +145,70 @@ TEST(StructuredDepthTest, FrameRefinementBringsFramesTowardsTheirKeyFrames) {
               1000 * tracked.keyframe_ate_sim3);
   EXPECT_EQ(refined.lost, 0);
   EXPECT_LT(refined.ate_sim3, 0.7 * tracked.ate_sim3);
+}
+
+// slam.mapping.redundant_min_observers_predicted: with predicted depth a keyframe is culled only
+// once 20 others see its points (ORB-SLAM: 3), because each keyframe's prediction is a fresh
+// measurement of the points' distance. Measured here: 40 vs 17 keyframes (0 vs 21 culled),
+// 2.4 vs 3.7 mm sim3; on the photo suite up to 1.5x (docs/results.md).
+TEST(StructuredDepthTest, PredictedDepthKeepsKeyFramesThatThreeOthersSee) {
+  // Low parallax (a 10 cm ellipse) with keyframes whenever tracking drops below 95 % of the
+  // reference's points: they share their points, and the 3-observer rule culls most of them.
+  const Setting low_parallax{.radius = 0.1, .yaw_rate = 0.1, .keyframe_tracked_ratio = 0.95};
+  Setting orb_rule = low_parallax;
+  orb_rule.redundant_min_observers_predicted = 3;
+  const Outcome kept = RunStructured("doubt", low_parallax);
+  const Outcome orb = RunStructured("doubt", orb_rule);
+  std::printf("culling at 20 / 3 observers: %zu / %zu keyframes (%d / %d culled), %.1f / %.1f mm\n",
+              kept.keyframes, orb.keyframes, kept.culled_keyframes, orb.culled_keyframes,
+              1000 * kept.ate_sim3, 1000 * orb.ate_sim3);
+  EXPECT_LT(kept.culled_keyframes, orb.culled_keyframes);
+  EXPECT_GT(kept.keyframes, orb.keyframes);
+  EXPECT_LT(kept.ate_sim3, 0.8 * orb.ate_sim3);
+}
+
+// slam.scale_anchor: with map-consistent depth scale the first keyframe fixes the map's scale;
+// a network that starts 15 % too near (then settles around the truth) leaves the whole map 15 %
+// small, which sim3 ATE hides and se3 ATE shows. Rescaling the finished map to the keyframes'
+// median network scale must bring the unscaled error back to the shape error.
+TEST(StructuredDepthTest, ScaleAnchorPutsTheMapAtTheNetworksScale) {
+  auto run = [](bool anchor) {
+    double frame_scale = 1.0;
+    SyntheticWorldOptions world_options;
+    world_options.depth_model = [&frame_scale](const Vec3d&, const Vec3d& p_cam) {
+      return frame_scale * p_cam.z();
+    };
+    world_options.depth_noise_rel = 0.02;
+    SyntheticWorld world(world_options);
+    const io::Trajectory truth = SyntheticWorld::MakeTrajectory(kFrames, 30.0, 0.8, 0.3);
+    SystemOptions options;
+    options.loop.enabled = false;
+    options.relocalisation = false;
+    options.tracking.depth_scale.mode = DepthScaleMode::kMapConsistent;
+    options.scale_anchor.enabled = anchor;
+    options.scale_anchor.min_keyframes = 5;  // this short world makes 6-9 keyframes
+    SlamSystem system(options, world.camera(), /*depth_is_sensor=*/false, nullptr);
+    for (int i = 0; i < kFrames; ++i) {
+      frame_scale = i < 10 ? 0.85 : 1.0 + 0.04 * std::sin(0.3 * i);
+      system.Track(world.Observe(i, truth[i]));
+    }
+    system.Finish();
+    eval::AteOptions ate;
+    ate.align = eval::AteOptions::kSe3;
+    std::pair<double, double> out{eval::ComputeAte(truth, system.CameraTrajectory(), ate).rmse,
+                                  system.scale_correction()};
+    return out;
+  };
+  const auto [anchored, factor] = run(true);
+  const auto [plain, no_factor] = run(false);
+  const double path = PathLength(SyntheticWorld::MakeTrajectory(kFrames, 30.0, 0.8, 0.3));
+  std::printf("scale anchor: se3 ATE %.1f mm (factor %.3f) vs %.1f mm without, path %.2f m\n",
+              1000 * anchored, factor, 1000 * plain, path);
+  EXPECT_EQ(no_factor, 1.0);
+  EXPECT_NEAR(factor, 1.0 / 0.85, 0.03);
+  const double bound = 0.01 * path;
+  EXPECT_LT(anchored, bound);
+  EXPECT_GT(plain, 3.0 * bound) << "the map kept the network's scale without the anchor: test too easy";
 }
 
 }  // namespace

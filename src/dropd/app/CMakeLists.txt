@@ -15,6 +15,8 @@ dropd_add_layer(app
     depth_eval_command.cc
     eval_command.cc
     external_command.cc
+    frame_summary.cc
+    frames_csv_writer.cc
     inspect_command.cc
     interrupt_handler.cc
     model_command.cc
@@ -32,6 +34,7 @@ dropd_add_layer(app
     run_options.cc
     run_outputs.cc
     run_session.cc
+    shipped_config.cc
     sim_command.cc
     slurm_batch.cc
     slurm_options.cc
@@ -40,6 +43,7 @@ dropd_add_layer(app
     speed_command.cc
     suite_benchmark.cc
     suite_command.cc
+    timing_series.cc
     tum_benchmark.cc
     viewer_flags.cc
     vocab_command.cc
@@ -55,6 +59,10 @@ dropd_add_layer(app
     dropd::core
     nlohmann_json::nlohmann_json
     CLI11::CLI11)
+
+# Where FindShippedConfig finds configs/ when the current folder is not the repository root.
+set_source_files_properties(shipped_config.cc PROPERTIES
+  COMPILE_DEFINITIONS DROPD_SOURCE_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 
 add_executable(dropd main.cc)
 target_link_libraries(dropd PRIVATE dropd::app dropd_compile_options)

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "dropd/app/frames_csv_writer.h"
 #include "dropd/app/interrupt_handler.h"
 #include "dropd/app/progress_bar.h"
 #include "dropd/app/report_writer.h"
@@ -48,7 +49,11 @@ RunJobResult RunToFolder(const RunConfig& config, const RunJobOptions& options) 
       options.viewer->Offer(f, r, pipeline.slam());
     };
   }
+  // Streamed while the run goes: the rows never pile up in memory and survive a crash.
+  FramesCsvWriter frames_csv(out_dir / "frames.csv");
+  hooks.logged = [&](const FrameLog& frame) { frames_csv.Append(frame); };
   const RunResult run = RunSession(pipeline, config, hooks);
+  frames_csv.Finish();
   if (options.viewer != nullptr) options.viewer->PublishFinal(pipeline.slam());
   progress.Finish();
   RunJobResult result;

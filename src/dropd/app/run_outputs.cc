@@ -2,9 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <set>
-#include <sstream>
-
 #include "dropd/core/process_resources.h"
 #include "dropd/core/statistics.h"
 #include "dropd/io/atomic_file_writer.h"
@@ -25,33 +22,6 @@ nlohmann::json Stats(const std::vector<double>& values) {
 nlohmann::json AteJson(const eval::AteResult& a) {
   return {{"rmse", a.rmse}, {"mean", a.mean},   {"median", a.median}, {"std", a.std},
           {"min", a.min},   {"max", a.max},     {"pairs", a.pairs},   {"scale", a.scale}};
-}
-
-std::string FramesCsv(const RunResult& run) {
-  std::set<std::string> keys;
-  for (const auto& f : run.frames) {
-    for (const auto& [k, v] : f.timings_ms) keys.insert(k);
-  }
-  std::ostringstream out;
-  out << "index,timestamp,state,method,keypoints,removed_dynamic,without_depth,matches,inliers,"
-         "keyframe,depth_scale,depth_sigma_factor,dropped_geometry,culled_dynamic_points";
-  for (const auto& k : keys) out << "," << k << "_ms";
-  out << "\n";
-  for (const auto& f : run.frames) {
-    out << f.index << "," << std::fixed;
-    out.precision(6);
-    out << f.timestamp << "," << f.state << "," << f.method << "," << f.keypoints << ","
-        << f.removed_dynamic << "," << f.without_depth << "," << f.matches << "," << f.inliers << ","
-        << (f.keyframe ? 1 : 0) << "," << f.depth_scale << "," << f.depth_sigma_factor << ","
-        << f.dropped_geometry << "," << f.culled_dynamic_points;
-    out.precision(3);
-    for (const auto& k : keys) {
-      const auto it = f.timings_ms.find(k);
-      out << "," << (it == f.timings_ms.end() ? 0.0 : it->second);
-    }
-    out << "\n";
-  }
-  return out.str();
 }
 
 }  // namespace
@@ -83,30 +53,28 @@ TrajectoryEvaluation EvaluateTrajectory(const io::Trajectory& estimate, io::Sequ
 namespace {
 
 // Per-frame counts of a run; unusable frames could not be read or did not fit the camera.
-nlohmann::json FrameCounts(const RunResult& run) {
-  int tracked = 0, lost = 0, weak = 0, keyframes_inserted = 0, unusable = 0;
-  std::string first_error;
-  for (const auto& f : run.frames) {
-    if (!f.error.empty() && unusable++ == 0) first_error = f.error;
-    tracked += f.state == "ok" || f.state == "weak";
-    weak += f.state == "weak";
-    lost += f.state == "lost" || f.state == "not_initialized";
-    keyframes_inserted += f.keyframe;
-  }
-  long dropped_class = 0, dropped_geometry = 0, culled = 0;
-  for (const auto& f : run.frames) {
-    dropped_class += f.removed_dynamic;
-    dropped_geometry += f.dropped_geometry;
-    culled += f.culled_dynamic_points;
-  }
-  nlohmann::json m = {{"frames", run.frames.size()}, {"tracked_frames", tracked},
-                      {"weak_frames", weak},         {"lost_frames", lost},
-                      {"unusable_frames", unusable}, {"keyframes_inserted", keyframes_inserted}};
-  if (unusable > 0) m["first_frame_error"] = first_error;
+nlohmann::json FrameCounts(const FrameSummary& frames) {
+  nlohmann::json m = {{"frames", frames.frames()},
+                      {"tracked_frames", frames.tracked()},
+                      {"weak_frames", frames.weak()},
+                      {"lost_frames", frames.lost()},
+                      {"unusable_frames", frames.unusable()},
+                      {"keyframes_inserted", frames.keyframes_inserted()}};
+  if (frames.unusable() > 0) m["first_frame_error"] = frames.first_error();
   // Keypoints summed over frames: inside a class mask vs. flagged by the motion check.
-  m["dynamic"] = {{"dropped_by_class", dropped_class},
-                  {"dropped_by_geometry", dropped_geometry},
-                  {"culled_map_points", culled}};
+  m["dynamic"] = {{"dropped_by_class", frames.dropped_by_class()},
+                  {"dropped_by_geometry", frames.dropped_by_geometry()},
+                  {"culled_map_points", frames.culled_map_points()}};
+  return m;
+}
+
+// Median / p90 / mean / max of every module over the frames that ran it, read back one module
+// at a time from the run's timing file.
+nlohmann::json TimingJson(const TimingSeries& timings) {
+  nlohmann::json m = nlohmann::json::object();
+  for (const std::string& k : timings.Keys()) {
+    m[k == "total" ? "frontend_total" : k] = Stats(timings.Values(k));
+  }
   return m;
 }
 
@@ -120,7 +88,7 @@ nlohmann::json ResourcesJson(const RunResult& run) {
                        {"keyframes", s.keyframes},
                        {"map_points", s.map_points}});
   }
-  const double frames = static_cast<double>(run.frames.size());
+  const double frames = static_cast<double>(run.frames.frames());
   return {{"cpu_seconds", run.cpu_seconds},
           {"cpu_ms_per_frame", frames > 0 ? kMsPerSecond * run.cpu_seconds / frames : 0.0},
           {"peak_rss_mib", now.peak_rss_mib},
@@ -138,20 +106,16 @@ nlohmann::json LiveJson(const LiveStats& live) {
 
 nlohmann::json BuildMetrics(const RunResult& run, Pipeline& pipeline, const RunConfig& config,
                             const TrajectoryEvaluation& evaluation) {
-  nlohmann::json m = FrameCounts(run);
-  std::map<std::string, std::vector<double>> timings;
-  for (const auto& f : run.frames) {
-    for (const auto& [k, v] : f.timings_ms) timings[k].push_back(v);
-  }
+  nlohmann::json m = FrameCounts(run.frames);
   m["sequence"] = pipeline.reader().Name();
   m["keyframes"] = pipeline.slam().NumKeyFrames();
   m["map_points"] = pipeline.slam().NumMapPoints();
   m["interrupted"] = run.interrupted;
   m["wall_seconds"] = run.wall_seconds;
-  m["fps"] = run.wall_seconds > 0 ? run.frames.size() / run.wall_seconds : 0.0;
+  m["fps"] = run.wall_seconds > 0 ? run.frames.frames() / run.wall_seconds : 0.0;
   m["resources"] = ResourcesJson(run);
   if (run.live) m["live"] = LiveJson(*run.live);
-  for (const auto& [k, v] : timings) m["timing"][k == "total" ? "frontend_total" : k] = Stats(v);
+  m["timing"] = TimingJson(run.frames.timings());
   const auto mapper = pipeline.slam().local_mapper().Stats();
   m["timing"]["local_mapping_per_keyframe"] = Stats(mapper.keyframe_ms);
   m["timing"]["local_ba_per_keyframe"] = Stats(mapper.ba_ms);
@@ -207,7 +171,6 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& out_dir, const RunRe
   std::vector<io::ColoredPoint> points;
   for (const auto& p : pipeline.slam().MapPoints()) points.push_back({p.position, p.color});
   io::WritePly(out_dir / "map.ply", points);
-  io::WriteFileAtomically(out_dir / "frames.csv", FramesCsv(run));
   TrajectoryEvaluation evaluation =
       EvaluateTrajectory(pipeline.slam().CameraTrajectory(), pipeline.reader(), config.eval);
   const nlohmann::json metrics = BuildMetrics(run, pipeline, config, evaluation);

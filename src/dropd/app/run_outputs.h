@@ -1,8 +1,9 @@
 #pragma once
 
 // What a run leaves behind in its output folder: CameraTrajectory.txt (every tracked frame, TUM),
-// KeyFrameTrajectory.txt, map.ply (coloured map points), frames.csv (per-frame states and timings)
-// and metrics.json (counts, timing statistics, FPS and, with ground truth, ATE/RPE).
+// KeyFrameTrajectory.txt, map.ply (coloured map points) and metrics.json (counts, timing
+// statistics, FPS and, with ground truth, ATE/RPE). frames.csv (per-frame states and timings) is
+// not written here: FramesCsvWriter streams it while the run goes (run_job.cc).
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -33,7 +34,7 @@ nlohmann::json BuildMetrics(const RunResult& run, Pipeline& pipeline, const RunC
 
 // Trajectories only (cheap; used for the periodic flush and on interruption).
 void WriteTrajectories(const std::filesystem::path& out_dir, slam::SlamSystem& slam);
-// Everything. Creates out_dir. Returns the metrics that were written.
+// Everything but frames.csv. Creates out_dir. Returns the metrics that were written.
 nlohmann::json WriteRunOutputs(const std::filesystem::path& out_dir, const RunResult& run,
                                Pipeline& pipeline, const RunConfig& config,
                                TrajectoryEvaluation* evaluation_out = nullptr);

@@ -188,18 +188,21 @@ RunResult RunSession(Pipeline& pipeline, const RunConfig& config, const RunHooks
     return config.max_frames == 0 || done < config.max_frames;
   };
   const auto consume = [&](const Processed& item) {
-    result.frames.push_back(Track(pipeline, item, hooks));
-    if (hooks.progress) hooks.progress(result.frames.size(), total);
-    if (result.frames.size() % static_cast<std::size_t>(config.flush_every_frames) == 0) {
+    const FrameLog log = Track(pipeline, item, hooks);
+    result.frames.Add(log);
+    if (hooks.logged) hooks.logged(log);
+    const std::size_t done = result.frames.frames();
+    if (hooks.progress) hooks.progress(done, total);
+    if (done % static_cast<std::size_t>(config.flush_every_frames) == 0) {
       if (hooks.periodic) hooks.periodic();
-      result.memory.push_back(SampleMemory(pipeline, result.frames.size()));
+      result.memory.push_back(SampleMemory(pipeline, done));
     }
   };
 
   if (config.live) {
     result.live = RunLive(pipeline, config, hooks, consume);
   } else if (!config.pipelined) {
-    while (within_budget(result.frames.size()) && !Stopped(hooks)) {
+    while (within_budget(result.frames.frames()) && !Stopped(hooks)) {
       auto input = reader.Next();
       if (!input) break;
       consume(RunFrontend(pipeline, std::move(*input)));
@@ -208,9 +211,11 @@ RunResult RunSession(Pipeline& pipeline, const RunConfig& config, const RunHooks
     RunPipelined(pipeline, config, hooks, consume);
   }
   result.interrupted = Stopped(hooks);
-  if (result.interrupted) spdlog::warn("interrupted after {} frames; writing results", result.frames.size());
+  if (result.interrupted) {
+    spdlog::warn("interrupted after {} frames; writing results", result.frames.frames());
+  }
   pipeline.slam().Finish();
-  result.memory.push_back(SampleMemory(pipeline, result.frames.size()));
+  result.memory.push_back(SampleMemory(pipeline, result.frames.frames()));
   result.wall_seconds = wall.ElapsedSeconds();
   result.cpu_seconds = ReadProcessResources().cpu_seconds - cpu_start;
   return result;

@@ -6,40 +6,26 @@
 // everything is sequential and, with sequential modules and back end, deterministic. In live mode
 // (run.live) a source thread delivers frames at their timestamps' pace into a one-frame slot that
 // a newer frame overwrites while the front end is busy: frames are dropped, never queued.
+// Per-frame records are not kept: each FrameLog goes to RunHooks::logged (frames.csv) and into
+// the running FrameSummary, so memory grows with the map, not with the input's length.
 
 #include <atomic>
 #include <functional>
-#include <map>
 #include <optional>
-#include <string>
 #include <vector>
 
+#include "dropd/app/frame_log.h"
+#include "dropd/app/frame_summary.h"
 #include "dropd/app/pipeline.h"
 
 namespace dropd::app {
 
-struct FrameLog {
-  std::size_t index = 0;
-  Timestamp timestamp = 0.0;
-  std::string state;
-  std::string method;
-  int keypoints = 0;
-  int removed_dynamic = 0;        // dropped by class: inside the dilated segmentation mask
-  int dropped_geometry = 0;       // dropped by the motion consistency check
-  int culled_dynamic_points = 0;  // map points the motion check culled
-  int without_depth = 0;
-  int matches = 0;
-  int inliers = 0;
-  bool keyframe = false;
-  double depth_scale = 1.0;
-  double depth_sigma_factor = 1.0;
-  std::map<std::string, double> timings_ms;  // front-end modules + "tracking"
-  std::string error;
-};
-
 struct RunHooks {
   // Called after each tracked frame with (frames done, total if known).
   std::function<void(std::size_t, std::optional<std::size_t>)> progress;
+  // Called with each frame's log right after it was tracked, in order (frames.csv is streamed
+  // from here); the log is not kept after the call.
+  std::function<void(const FrameLog&)> logged;
   // Called every `flush_every_frames` frames, e.g. to rewrite the trajectory on disk.
   std::function<void()> periodic;
   const std::atomic<bool>* stop = nullptr;  // set by SIGINT: finish the current frame, then stop
@@ -74,7 +60,7 @@ struct LiveStats {
 };
 
 struct RunResult {
-  std::vector<FrameLog> frames;
+  FrameSummary frames;  // totals over every tracked frame
   double wall_seconds = 0.0;
   double cpu_seconds = 0.0;  // process CPU time (all threads) over the same span
   bool interrupted = false;

@@ -10,6 +10,7 @@
 
 #include "dropd/app/batch_runner.h"
 #include "dropd/app/commands.h"
+#include "dropd/app/shipped_config.h"
 #include "dropd/app/speed_benchmark.h"
 #include "dropd/core/errors.h"
 #include "dropd/core/stopwatch.h"
@@ -19,11 +20,15 @@ namespace dropd::app {
 namespace {
 
 constexpr int kExitEveryRunFailed = 1;  // as `dropd bench tum`
+// The configuration the default --configs compares today's defaults with (shipped_config.h).
+constexpr const char* kDefaultComparison = "realtime.yaml";
+constexpr const char* kDefaultLabel = "default";  // today's built-in defaults
 
 struct SpeedArgs {
   std::string dataset;
   std::string base;
-  std::string configs = "default,configs/realtime.yaml";
+  std::string configs = std::string(kDefaultLabel) + ",configs/" + kDefaultComparison;
+  bool configs_given = false;  // false: the default, resolved from any folder
   std::string out = "dropd_bench_speed";
   int runs = 1;
   std::optional<int> max_frames;
@@ -36,7 +41,13 @@ SpeedOptions ToOptions(const SpeedArgs& args) {
   SpeedOptions o;
   if (!args.dataset.empty()) o.dataset = std::filesystem::absolute(args.dataset);
   if (!args.base.empty()) o.base_config = std::filesystem::absolute(args.base);
-  o.configs = ParseSpeedConfigs(args.configs);
+  if (args.configs_given) {
+    o.configs = ParseSpeedConfigs(args.configs);
+  } else {  // not through the comma list: the source tree's path may hold any character
+    o.configs = ParseSpeedConfigs(kDefaultLabel);
+    const std::filesystem::path file = FindShippedConfig(kDefaultComparison, "--configs");
+    o.configs.push_back({file.stem().string(), file});
+  }
   o.runs = args.runs;
   o.max_frames = args.max_frames;
   const auto pass = [&o](const char* flag, const std::optional<std::string>& value) {
@@ -96,10 +107,13 @@ void AddBenchSpeedCommand(CLI::App* bench, CommandRunner* runner) {
       ->required();
   speed->add_option("--base", args->base,
                     "YAML under every configuration (the sequence's camera: configs/tum_fr1.yaml)");
-  speed
-      ->add_option("--configs", args->configs,
-                   "Comma-separated YAML configs, 'default' = built-in defaults; first = baseline")
-      ->capture_default_str();
+  CLI::Option* configs =
+      speed
+          ->add_option("--configs", args->configs,
+                       "Comma-separated YAML configs, 'default' = built-in defaults; first = "
+                       "baseline (the default's configs/ is looked up in the current folder, "
+                       "then in the source tree)")
+          ->capture_default_str();
   speed->add_option("--out", args->out, "Output folder (results.md, results.json, runs/)")
       ->capture_default_str();
   speed->add_option("--runs", args->runs, "Runs per configuration (the median-FPS run is shown)")
@@ -109,7 +123,10 @@ void AddBenchSpeedCommand(CLI::App* bench, CommandRunner* runner) {
   speed->add_option("--keypoints", args->keypoints, "keynet | orb for every run");
   speed->add_option("--masks", args->masks, "yolo | selfie | none | gt | FILE for every run");
   speed->add_option("--features", args->features, "Feature budget of every run");
-  speed->callback([runner, args] { *runner = [args] { return RunBenchSpeed(*args); }; });
+  speed->callback([runner, args, configs] {
+    args->configs_given = configs->count() > 0;
+    *runner = [args] { return RunBenchSpeed(*args); };
+  });
 }
 
 }  // namespace dropd::app

@@ -30,6 +30,8 @@ dropd_add_layer(slam
     matcher_options.cc
     motion_consistency_check.cc
     frame_refiner.cc
+    map_scale_anchor.cc
+    opencv_pose.cc
     nearest_descriptor.cc
     place_verifier.cc
     pose_optimizer.cc
@@ -41,6 +43,8 @@ dropd_add_layer(slam
     tracker.cc
     tracker_refinement.cc
     tracker_depth.cc
+    tracker_motion_init.cc
+    dominant_motion_initializer.cc
     triangulation.cc
     texture_generator.cc
     vocabulary.cc

@@ -29,6 +29,11 @@ void KeyFrame::SetPose(const Rigid3d& T_cam_world) {
   T_world_cam_ = T_cam_world.Inverse();
 }
 
+void KeyFrame::ScaleTranslations(double scale) {
+  SetPose(Rigid3d(T_cam_world_.rotation(), scale * T_cam_world_.translation()));
+  T_cam_parent_ = Rigid3d(T_cam_parent_.rotation(), scale * T_cam_parent_.translation());
+}
+
 Rigid3d KeyFrame::ResolvedT_cam_world() const {
   const KeyFrame* kf = this;
   Rigid3d T_cam_kf;  // this camera <- kf camera, accumulated along the parent chain

@@ -46,6 +46,9 @@ class KeyFrame {
   // so frames tracked against it still get a pose that follows later corrections of the map.
   Rigid3d ResolvedT_cam_world() const;
   Vec3d camera_center() const { return T_world_cam_.translation(); }
+  // The world rescaled by `scale` about its origin (slam/map_scale_anchor.h): the pose's and, for a
+  // culled keyframe, the relative pose's translations scale with it.
+  void ScaleTranslations(double scale);
 
   // Keypoint -> map point associations.
   MapPoint* map_point(int index) const { return map_points_[index]; }

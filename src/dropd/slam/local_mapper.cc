@@ -18,6 +18,9 @@ void LocalMapperOptions::Check() const {
   if (!(cull_min_found_ratio >= 0.0 && cull_min_found_ratio <= 1.0)) throw ConfigError("slam.mapping.cull_min_found_ratio", "must be in [0, 1]");
   if (!(redundant_ratio > 0.0 && redundant_ratio <= 1.0)) throw ConfigError("slam.mapping.redundant_ratio", "must be in (0, 1]");
   if (redundant_min_observers < 1) throw ConfigError("slam.mapping.redundant_min_observers", "must be >= 1");
+  if (redundant_min_observers_predicted < 1) {
+    throw ConfigError("slam.mapping.redundant_min_observers_predicted", "must be >= 1");
+  }
   ba.Check();
 }
 
@@ -228,6 +231,8 @@ void LocalMapper::FuseNeighbours(KeyFrame* keyframe) {
 
 void LocalMapper::CullRedundantKeyFrames(KeyFrame* keyframe) {
   int culled = 0;
+  const int min_observers =
+      depth_is_sensor_ ? options_.redundant_min_observers : options_.redundant_min_observers_predicted;
   // Copy: culling a neighbour edits this keyframe's covisibility list.
   const std::vector<KeyFrame*> covisibles = keyframe->OrderedCovisibles();
   for (KeyFrame* kf : covisibles) {
@@ -245,9 +250,9 @@ void LocalMapper::CullRedundantKeyFrames(KeyFrame* keyframe) {
       for (const auto& [other, idx] : mp->observations()) {
         if (other == kf) continue;
         if (other->features().levels[idx] <= level + 1) ++observers;
-        if (observers >= options_.redundant_min_observers) break;
+        if (observers >= min_observers) break;
       }
-      if (observers >= options_.redundant_min_observers) ++redundant;
+      if (observers >= min_observers) ++redundant;
     }
     if (points > 0 && redundant > options_.redundant_ratio * points) {
       kf->SetBad();

@@ -24,6 +24,12 @@ struct LocalMapperOptions {
   bool keyframe_culling = true;
   double redundant_ratio = 0.9;         // keyframe culled if this share of its points is seen
   int redundant_min_observers = 3;      // ... by at least this many other keyframes
+  // The same with predicted depth. Each keyframe's prediction is a fresh measurement of a point's
+  // distance whose frame scale wanders independently (FastDepth CV 0.18), so culling after three
+  // observers throws away the averaging that fixes it where parallax cannot (photo_low_parallax
+  // sim3 4.1 -> 2.8 mm, photo_rotation 4.7 -> 3.4 with 20; docs/results.md). Still bounded: a
+  // camera hovering in one place keeps about this many keyframes of it.
+  int redundant_min_observers_predicted = 20;
   double redundant_max_depth = 0.0;     // only points closer than this count (0 = all)
   bool local_ba = true;
   LocalBundleAdjusterOptions ba;

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dropd/core/errors.h"
+#include "dropd/slam/opencv_pose.h"
 #include "dropd/slam/map_point.h"
 
 namespace dropd::slam {
@@ -18,21 +19,6 @@ constexpr int kSampleSize = 3;      // P3P
 constexpr double kMinDepth = 1e-6;  // a hypothesis puts the point in front of the camera
 constexpr int kMaxCellPx = 1024;
 constexpr int kMinRefinePoints = 6;  // iterative PnP needs a few more than the minimal sample
-
-cv::Mat CameraMatrix(const PinholeCamera& c) {
-  return (cv::Mat_<double>(3, 3) << c.fx(), 0.0, c.cx(), 0.0, c.fy(), c.cy(), 0.0, 0.0, 1.0);
-}
-
-std::optional<Rigid3d> FromRodrigues(const cv::Mat& rvec, const cv::Mat& tvec) {
-  cv::Mat R;
-  cv::Rodrigues(rvec, R);
-  Mat3d Re;
-  Vec3d te;
-  cv::cv2eigen(R, Re);
-  cv::cv2eigen(tvec, te);
-  if (!Re.allFinite() || !te.allFinite()) return std::nullopt;
-  return Rigid3d(Re, te);
-}
 
 }  // namespace
 
@@ -61,11 +47,26 @@ void MotionConsistencyOptions::Check() const {
     throw ConfigError("slam.motion_check.max_flagged_fraction", "must be in (0, 1)");
   }
   if (cull_strikes < 1) throw ConfigError("slam.motion_check.cull_strikes", "must be >= 1");
+  if (age_weight_cap < 0) throw ConfigError("slam.motion_check.age_weight_cap", "must be >= 0");
+  if (min_verified_frames < 0) {
+    throw ConfigError("slam.motion_check.min_verified_frames", "must be >= 0");
+  }
   if (!(cell_score_cap > 0.0))
     throw ConfigError("slam.motion_check.cell_score_cap", "must be positive");
   if (!(prior_margin >= 1.0)) throw ConfigError("slam.motion_check.prior_margin", "must be >= 1");
   if (!(min_mode_ratio >= 1.0))
     throw ConfigError("slam.motion_check.min_mode_ratio", "must be >= 1");
+  init.Check();
+}
+
+MotionInitThresholds MotionConsistencyOptions::InitThresholds() const {
+  MotionInitThresholds t;
+  t.ransac_iterations = ransac_iterations;
+  t.ransac_threshold_px = ransac_threshold_px;
+  t.inconsistent_px = inconsistent_px;
+  t.cell_px = cell_px;
+  t.seed = seed;
+  return t;
 }
 
 MotionConsistencyCheck::MotionConsistencyCheck(const MotionConsistencyOptions& options,
@@ -85,7 +86,29 @@ std::vector<MotionConsistencyCheck::Match> MotionConsistencyCheck::CollectMatche
     MapPoint* mp = frame.map_points[i];
     if (mp == nullptr || mp->IsBad()) continue;
     const double w = std::min(mp->NumObservations(), options_.weight_cap);
-    matches.push_back({static_cast<int>(i), mp, std::max(1.0, w)});
+    matches.push_back({static_cast<int>(i), mp, std::max(1.0, w), false});
+  }
+  if (options_.min_verified_frames == 0) return matches;
+  const auto verified_frames = [&](const Match& m) {
+    const auto it = verified_.find(m.point->id());
+    return it == verified_.end() ? 0 : it->second;
+  };
+  const auto voters = std::count_if(matches.begin(), matches.end(), [&](const Match& m) {
+    return verified_frames(m) >= options_.min_verified_frames;
+  });
+  if (voters < options_.min_static_support) return matches;  // a young map: everyone votes
+  if (options_.age_weight_cap == 0) {
+    for (Match& m : matches) {
+      if (verified_frames(m) < options_.min_verified_frames) m.weight = 0.0;
+    }
+    return matches;
+  }
+  // A mover that stood still for a while has verified points too, but the static scene's are
+  // older: each cell counts its longest-verified point.
+  for (Match& m : matches) {
+    const int v = verified_frames(m);
+    m.weight = v < options_.min_verified_frames ? 0.0 : std::min(v, options_.age_weight_cap);
+    m.by_age = true;
   }
   return matches;
 }
@@ -104,27 +127,32 @@ double MotionConsistencyCheck::Score(const Frame& frame, const std::vector<Match
   // static scene spans the image.
   std::vector<double> cells(static_cast<std::size_t>(cols_ * rows_), 0.0);
   for (const Match& m : matches) {
-    if (Residual(frame, m, T) <= options_.ransac_threshold_px) {
-      cells[CellOf(frame.features->keypoints[m.index])] += m.weight;
-    }
+    if (Residual(frame, m, T) > options_.ransac_threshold_px) continue;
+    double& cell = cells[CellOf(frame.features->keypoints[m.index])];
+    cell = m.by_age ? std::max(cell, m.weight) : cell + m.weight;
   }
   double score = 0.0;
-  for (double c : cells) score += std::min(c, options_.cell_score_cap);
+  const bool by_age = !matches.empty() && matches.front().by_age;
+  for (double c : cells) score += by_age ? c : std::min(c, options_.cell_score_cap);
   return score;
 }
 
 std::optional<MotionConsistencyCheck::Hypothesis> MotionConsistencyCheck::BestHypothesis(
     const Frame& frame, const std::vector<Match>& matches,
     const std::optional<Rigid3d>& prior) const {
-  if (matches.size() < static_cast<std::size_t>(kSampleSize)) return std::nullopt;
+  std::vector<std::size_t> voters;
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    if (matches[k].weight > 0.0) voters.push_back(k);
+  }
+  if (voters.size() < static_cast<std::size_t>(kSampleSize)) return std::nullopt;
   std::mt19937 rng(static_cast<std::uint32_t>(options_.seed + frame.id));
-  std::uniform_int_distribution<std::size_t> pick(0, matches.size() - 1);
+  std::uniform_int_distribution<std::size_t> pick(0, voters.size() - 1);
   std::optional<Hypothesis> best;
   const cv::Mat K = CameraMatrix(camera_);
   cv::Mat object(kSampleSize, 3, CV_64F), image(kSampleSize, 2, CV_64F);
   for (int it = 0; it < options_.ransac_iterations; ++it) {
     for (int k = 0; k < kSampleSize; ++k) {
-      const Match& m = matches[pick(rng)];
+      const Match& m = matches[voters[pick(rng)]];
       const Vec3d& X = m.point->position();
       const Vec2d& u = frame.features->keypoints[m.index];
       for (int c = 0; c < 3; ++c) object.at<double>(k, c) = X[c];
@@ -159,7 +187,7 @@ Rigid3d MotionConsistencyCheck::Refine(const Frame& frame, const std::vector<Mat
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
   for (const Match& m : matches) {
-    if (Residual(frame, m, T) > options_.ransac_threshold_px) continue;
+    if (m.weight <= 0.0 || Residual(frame, m, T) > options_.ransac_threshold_px) continue;
     const Vec3d& X = m.point->position();
     const Vec2d& u = frame.features->keypoints[m.index];
     object.emplace_back(X.x(), X.y(), X.z());
@@ -234,17 +262,20 @@ std::vector<std::uint8_t> MotionConsistencyCheck::DynamicCells(
 }
 
 int MotionConsistencyCheck::UpdateStrikes(const std::vector<Match>& matches,
-                                          const std::vector<bool>& bad, Map* map) {
+                                          const std::vector<bool>& bad,
+                                          const std::vector<bool>& verifies, Map* map) {
   int culled = 0;
   for (std::size_t k = 0; k < matches.size(); ++k) {
     MapPoint* mp = matches[k].point;
     if (!bad[k]) {
+      if (verifies[k]) ++verified_[mp->id()];
       const auto it = strikes_.find(mp);
       if (it != strikes_.end() && --it->second <= 0) strikes_.erase(it);
       continue;
     }
     if (++strikes_[mp] < options_.cull_strikes) continue;
     strikes_.erase(mp);
+    verified_.erase(mp->id());
     mp->SetBad();
     map->EraseMapPoint(mp);
     ++culled;
@@ -339,7 +370,11 @@ MotionCheckResult MotionConsistencyCheck::Evaluate(Frame* frame, Map* map) {
     frame->map_points[i] = nullptr;
     ++result.flagged;
   }
-  result.culled_points = UpdateStrikes(matches, bad, map);
+  std::vector<bool> verifies(matches.size(), false);
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    verifies[k] = Residual(*frame, matches[k], *result.T_cam_world) <= options_.ransac_threshold_px;
+  }
+  result.culled_points = UpdateStrikes(matches, bad, verifies, map);
   return result;
 }
 

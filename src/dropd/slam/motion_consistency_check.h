@@ -25,10 +25,14 @@
 // best rigid motion of the remaining matches by `min_mode_ratio` (two motions of similar support:
 // ambiguous), and the flagged keypoints stay below `max_flagged_fraction` of the matched ones.
 //
-// Known limit (docs/results.md): a large textured mover near the camera in front of a far
-// background is nearly parallax-free between consecutive frames, so the camera motion that follows
-// the mover explains the background too; from the first frame on, the check then confirms the
-// mover as the static scene. Off by default.
+// A large textured mover near the camera in front of a far background is nearly parallax-free
+// between consecutive frames, so the camera motion that follows the mover explains the background
+// too; a first map made at once would hold the mover, and the check would confirm it as the static
+// scene. So the first map waits for the dominant motion over several frames
+// (dominant_motion_initializer.h, `init`), and only map points verified as consistent in
+// `min_verified_frames` checked frames vote on the robust pose. Still off by default: on
+// unlisted_movers it loses the carts later in the sequence, and fr1/xyz gets worse
+// (docs/results.md).
 
 #include <cstdint>
 #include <optional>
@@ -37,6 +41,7 @@
 
 #include "dropd/core/pinhole_camera.h"
 #include "dropd/core/rigid3d.h"
+#include "dropd/slam/dominant_motion_initializer.h"
 #include "dropd/slam/frame.h"
 #include "dropd/slam/map.h"
 #include "dropd/slam/scale_pyramid.h"
@@ -65,7 +70,20 @@ struct MotionConsistencyOptions {
   double prior_margin = 1.3;
   double max_flagged_fraction = 0.6;  // never flag more than this share of the matches
   int cull_strikes = 2;               // inconsistent observations that cull a map point
+  // A map point votes on the robust pose only once it was consistent in this many checked frames
+  // (while at least min_static_support such points are matched; 0: every point votes): points a
+  // keyframe just made of a mover's unflagged keypoints cannot outvote the verified static map.
+  int min_verified_frames = 5;
+  // With verified points, a voter may weigh its consistent checked frames, up to this many, and a
+  // cell then scores its longest-verified point (0: off, voters keep the observation weight;
+  // measured worse on unlisted_movers, docs/results.md).
+  int age_weight_cap = 0;
   std::uint64_t seed = 1;             // RANSAC sampling (per frame: seed + frame id, deterministic)
+  // The first map waits for a dominant motion over several frames (dominant_motion_initializer.h).
+  MotionInitOptions init;
+
+  // The per-frame thresholds the delayed first map shares.
+  MotionInitThresholds InitThresholds() const;
 
   void Check() const;
 };
@@ -101,6 +119,7 @@ class MotionConsistencyCheck {
     int index;
     MapPoint* point;
     double weight;
+    bool by_age;  // weight = verified frames: a cell counts its best point, not the sum
   };
   MotionCheckResult Evaluate(Frame* frame, Map* map);
   std::vector<Match> CollectMatches(const Frame& frame) const;
@@ -122,7 +141,10 @@ class MotionConsistencyCheck {
   std::vector<std::uint8_t> DynamicCells(const std::vector<int>& consistent,
                                          const std::vector<int>& inconsistent) const;
   int CellOf(const Vec2d& pixel) const;
-  int UpdateStrikes(const std::vector<Match>& matches, const std::vector<bool>& bad, Map* map);
+  // Strikes for the `bad` matches, a consistent frame more for the `verifies` ones (within the
+  // consensus threshold); culls points out of strikes.
+  int UpdateStrikes(const std::vector<Match>& matches, const std::vector<bool>& bad,
+                    const std::vector<bool>& verifies, Map* map);
 
   MotionConsistencyOptions options_;
   PinholeCamera camera_;
@@ -131,6 +153,7 @@ class MotionConsistencyCheck {
   int rows_ = 0;
   std::vector<std::uint8_t> previous_dynamic_;
   std::unordered_map<const MapPoint*, int> strikes_;
+  std::unordered_map<std::size_t, int> verified_;  // map point id -> consistent checked frames
 };
 
 }  // namespace dropd::slam

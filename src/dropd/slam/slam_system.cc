@@ -18,6 +18,7 @@ void SystemOptions::Check() const {
   mapping.Check();
   matcher.Check();
   depth_noise.Check();
+  scale_anchor.Check();
   relocaliser.Check();
   loop.Check();
   place_recognition.Check();
@@ -133,6 +134,29 @@ void SlamSystem::Finish() {
   }
   std::lock_guard lock(map_->mutex());
   tracker_->RefinePendingFrames();
+  AnchorScale();
+}
+
+void SlamSystem::AnchorScale() {
+  if (depth_is_sensor_ || !options_.scale_anchor.enabled) return;
+  ScaleAnchorOptions anchor_options = options_.scale_anchor;
+  const DepthScaleOptions& depth_scale = options_.tracking.depth_scale;
+  // Raw predictions are the metric reference, times the user's calibration if one was given.
+  anchor_options.reference_factor = depth_scale.mode == DepthScaleMode::kRaw ? 1.0 : depth_scale.global_factor;
+  const MapScaleAnchor anchor(anchor_options);
+  const std::optional<double> scale = anchor.Estimate(*map_);
+  if (!scale) {
+    spdlog::info("scale anchor: too few keyframes with predicted depth; map scale left as it is");
+    return;
+  }
+  if (!anchor.Accepts(*scale)) {
+    spdlog::info("scale anchor: factor {:.4f} outside [min_correction, max_correction]; map left", *scale);
+    return;
+  }
+  MapScaleAnchor::Apply(*map_, *scale, pyramid_);
+  tracker_->ScaleTrajectory(*scale);
+  scale_correction_ = *scale;
+  spdlog::info("scale anchor: map rescaled by {:.4f} to the network's median scale", *scale);
 }
 
 void SlamSystem::SaveMap(const std::filesystem::path& path) const {

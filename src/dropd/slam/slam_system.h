@@ -47,6 +47,8 @@ class SlamSystem {
   // Waits for local mapping and loop closing (global BA included) to finish and stops their
   // threads.
   void Finish();
+  // Factor the finished map was rescaled by to the network's scale (map_scale_anchor.h); 1 = none.
+  double scale_correction() const { return scale_correction_; }
 
   // Every tracked frame of the largest map (lost frames, and frames of maps never merged into it,
   // are skipped), with poses following all map corrections.
@@ -78,6 +80,7 @@ class SlamSystem {
  private:
   void OnKeyFrameMapped(KeyFrame* keyframe);
   int MainComponent() const;  // requires the map lock
+  void AnchorScale();         // requires the map lock
 
   SystemOptions options_;
   bool depth_is_sensor_;
@@ -93,6 +96,7 @@ class SlamSystem {
   std::unique_ptr<Relocalizer> relocalizer_;
   std::function<void(KeyFrame*)> consumer_;
   bool finished_ = false;
+  double scale_correction_ = 1.0;
 };
 
 }  // namespace dropd::slam

@@ -7,6 +7,7 @@
 #include "dropd/slam/keyframe_database.h"
 #include "dropd/slam/local_mapper_options.h"
 #include "dropd/slam/loop_closer_options.h"
+#include "dropd/slam/map_scale_anchor.h"
 #include "dropd/slam/relocalizer.h"
 #include "dropd/slam/vocabulary_cache.h"
 #include "dropd/slam/matcher_options.h"
@@ -26,6 +27,8 @@ struct SystemOptions {
   LocalMapperOptions mapping;
   MatcherOptions matcher;
   DepthNoiseOptions depth_noise;
+  // When the run finishes, rescale a predicted-depth map to the network's median scale.
+  ScaleAnchorOptions scale_anchor;
 
   // Place recognition: loop closing and relocalisation share the vocabulary and the keyframe
   // database. Both off means no vocabulary is loaded or built.

@@ -32,6 +32,9 @@ void TrackerOptions::Check() const {
   if (max_local_keyframes < 1) throw ConfigError("slam.tracking.max_local_keyframes", "must be >= 1");
   if (max_frames_between_keyframes < 1) throw ConfigError("slam.tracking.max_frames_between_keyframes", "must be >= 1");
   if (!(keyframe_tracked_ratio > 0.0 && keyframe_tracked_ratio <= 1.0)) throw ConfigError("slam.tracking.keyframe_tracked_ratio", "must be in (0, 1]");
+  if (!(keyframe_tracked_ratio_predicted > 0.0 && keyframe_tracked_ratio_predicted <= 1.0)) {
+    throw ConfigError("slam.tracking.keyframe_tracked_ratio_predicted", "must be in (0, 1]");
+  }
   if (!(close_depth > 0.0)) throw ConfigError("slam.tracking.close_depth", "must be positive");
   if (new_points_min < 0) throw ConfigError("slam.tracking.new_points_min", "must be >= 0");
   pose.Check();
@@ -59,6 +62,10 @@ Tracker::Tracker(const TrackerOptions& options, Map* map, const PinholeCamera& c
                    depth_noise.options().predicted_relative),
       frame_refiner_(options.frame_refinement, &pose_optimizer_) {
   if (options_.motion_check.enabled) motion_check_.emplace(options_.motion_check, camera, pyramid);
+  if (options_.motion_check.enabled && options_.motion_check.init.frames > 0) {
+    motion_init_.emplace(options_.motion_check.init, options_.motion_check.InitThresholds(), camera,
+                         matcher_options);
+  }
   std::lock_guard lock(map_->mutex());
   if (map_->NumKeyFrames() > 0) {
     // A loaded map: the first frames have to be relocalised in it.
@@ -81,7 +88,7 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
   result.timestamp = timestamp;
 
   if (state_ == TrackingState::kNotInitialized) {
-    if (Initialize(frame)) {
+    if (motion_init_ ? InitializeOnDominantMotion(frame, &result) : Initialize(frame)) {
       result.method = "init";
       result.new_keyframe = last_keyframe_;
       state_ = TrackingState::kOk;
@@ -360,7 +367,9 @@ bool Tracker::NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle)
   const bool timeout = since_last >= static_cast<std::size_t>(options_.max_frames_between_keyframes);
   const bool idle_ok = since_last >= static_cast<std::size_t>(options_.min_frames_between_keyframes) && mapper_idle;
   const bool weak = inliers < 0.25 * ref_tracked || need_close;
-  const bool informative = (inliers < options_.keyframe_tracked_ratio * ref_tracked || need_close) &&
+  const double tracked_ratio = depth_is_sensor_ ? options_.keyframe_tracked_ratio
+                                                : options_.keyframe_tracked_ratio_predicted;
+  const bool informative = (inliers < tracked_ratio * ref_tracked || need_close) &&
                            inliers > options_.keyframe_min_inliers;
   return (timeout || idle_ok || weak) && informative;
 }

@@ -51,10 +51,19 @@ class Tracker {
   // Re-solves the frames still waiting for refinement (frame_refiner.h); called once the map is
   // final. Requires the map lock.
   void RefinePendingFrames();
+  // The world was rescaled about its origin (map_scale_anchor.h): frame poses relative to their
+  // keyframes and the last frame follow. Requires the map lock.
+  void ScaleTrajectory(double scale);
   const FrameRefiner& frame_refiner() const { return frame_refiner_; }
 
  private:
   bool Initialize(Frame& frame);
+  // The first map once the motion check's initializer found the dominant motion over several
+  // frames (tracker_motion_init.cc); fills in the waiting frames' trajectory records.
+  bool InitializeOnDominantMotion(Frame& frame, TrackingResult* result);
+  void FillInWaitingFrame(Frame& frame, const std::optional<Rigid3d>& T_cam_anchor,
+                          const AnchorMatches& matches, const std::vector<int>& anchor_index,
+                          const Frame& anchor);
   bool TrackMotionModel(Frame& frame);
   bool TrackReferenceKeyFrame(Frame& frame);
   int TrackLocalMap(Frame& frame);
@@ -102,6 +111,7 @@ class Tracker {
   Relocalizer relocalizer_;
   std::optional<MotionConsistencyCheck> motion_check_;  // slam.motion_check.enabled
   MotionCheckResult last_check_;                        // of the frame being tracked
+  std::optional<DominantMotionInitializer> motion_init_;  // slam.motion_check.init.frames > 0
   FrameRefiner frame_refiner_;
 
   TrackingState state_ = TrackingState::kNotInitialized;

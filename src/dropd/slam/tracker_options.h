@@ -31,6 +31,12 @@ struct TrackerOptions {
   int max_frames_between_keyframes = 30;  // = camera fps: at least one keyframe per second
   int min_frames_between_keyframes = 0;
   double keyframe_tracked_ratio = 0.75;   // insert when tracking fewer than this share of ref points
+  // The same with predicted depth. Without a sensor the system is monocular at heart, and more
+  // keyframes give more multi-view evidence (ORB-SLAM: 0.9 monocular, 0.75 RGB-D): at 0.85 the
+  // photo suite's corridor went 7.8 -> 3.5 mm sim3 and desk 1.3 -> 0.7, but walking_people got
+  // worse (2.5 -> 3.7) and loop_room's back end 10x slower (docs/results.md), so the default
+  // stays the RGB-D value until that is understood.
+  double keyframe_tracked_ratio_predicted = 0.75;
   double close_depth = 3.0;               // m; "close" points are well constrained by depth
   int close_tracked_min = 100;            // insert if fewer close points tracked ...
   int close_untracked_min = 70;           // ... and this many close points could be added

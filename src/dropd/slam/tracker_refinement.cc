@@ -38,4 +38,13 @@ void Tracker::RefinePendingFrames() {
                 frame_refiner_.refined(), frame_refiner_.rejected());
 }
 
+void Tracker::ScaleTrajectory(double scale) {
+  for (TrajectoryRecord& record : records_) {
+    record.T_cam_ref = Rigid3d(record.T_cam_ref.rotation(), scale * record.T_cam_ref.translation());
+  }
+  const Rigid3d& T = last_frame_.T_cam_world;
+  last_frame_.T_cam_world = Rigid3d(T.rotation(), scale * T.translation());
+  if (velocity_) velocity_ = Rigid3d(velocity_->rotation(), scale * velocity_->translation());
+}
+
 }  // namespace dropd::slam

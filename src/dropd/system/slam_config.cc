@@ -25,6 +25,7 @@ void ReadTracking(const YamlReader& y, slam::TrackerOptions* t) {
   y.Read(p + "max_frames_between_keyframes", &t->max_frames_between_keyframes);
   y.Read(p + "min_frames_between_keyframes", &t->min_frames_between_keyframes);
   y.Read(p + "keyframe_tracked_ratio", &t->keyframe_tracked_ratio);
+  y.Read(p + "keyframe_tracked_ratio_predicted", &t->keyframe_tracked_ratio_predicted);
   y.Read(p + "close_depth", &t->close_depth);
   y.Read(p + "close_tracked_min", &t->close_tracked_min);
   y.Read(p + "close_untracked_min", &t->close_untracked_min);
@@ -64,6 +65,7 @@ void ReadMapping(const YamlReader& y, slam::LocalMapperOptions* m) {
   y.Read(p + "keyframe_culling", &m->keyframe_culling);
   y.Read(p + "redundant_ratio", &m->redundant_ratio);
   y.Read(p + "redundant_min_observers", &m->redundant_min_observers);
+  y.Read(p + "redundant_min_observers_predicted", &m->redundant_min_observers_predicted);
   y.Read(p + "redundant_max_depth", &m->redundant_max_depth);
   y.Read(p + "local_ba", &m->local_ba);
   const std::string b = "slam.local_ba.";
@@ -136,9 +138,16 @@ void ReadMotionCheck(const YamlReader& y, slam::MotionConsistencyOptions* m) {
   y.Read(p + "min_static_support", &m->min_static_support);
   y.Read(p + "max_flagged_fraction", &m->max_flagged_fraction);
   y.Read(p + "cull_strikes", &m->cull_strikes);
+  y.Read(p + "min_verified_frames", &m->min_verified_frames);
+  y.Read(p + "age_weight_cap", &m->age_weight_cap);
   y.Read(p + "min_mode_ratio", &m->min_mode_ratio);
   y.Read(p + "cell_score_cap", &m->cell_score_cap);
   y.Read(p + "prior_margin", &m->prior_margin);
+  y.Read(p + "init.frames", &m->init.frames);
+  y.Read(p + "init.min_matches", &m->init.min_matches);
+  y.Read(p + "init.cell_score_cap", &m->init.cell_score_cap);
+  y.Read(p + "init.min_static_support", &m->init.min_static_support);
+  y.Read(p + "init.rival_ratio", &m->init.rival_ratio);
 }
 
 void ReadFrameRefinement(const YamlReader& y, slam::FrameRefinementOptions* f) {
@@ -149,6 +158,15 @@ void ReadFrameRefinement(const YamlReader& y, slam::FrameRefinementOptions* f) {
   y.Read(p + "use_depth", &f->use_depth);
   y.Read(p + "min_inlier_ratio", &f->min_inlier_ratio);
   y.Read(p + "max_shift_m", &f->max_shift_m);
+}
+
+void ReadScaleAnchor(const YamlReader& y, slam::ScaleAnchorOptions* a) {
+  const std::string p = "slam.scale_anchor.";
+  y.Read(p + "enabled", &a->enabled);
+  y.Read(p + "min_samples_per_keyframe", &a->min_samples_per_keyframe);
+  y.Read(p + "min_keyframes", &a->min_keyframes);
+  y.Read(p + "min_correction", &a->min_correction);
+  y.Read(p + "max_correction", &a->max_correction);
 }
 
 void ReadPlaceRecognition(const YamlReader& y, slam::SystemOptions* s) {
@@ -206,6 +224,7 @@ void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options) {
   ReadPlaceRecognition(yaml, options);
   ReadMotionCheck(yaml, &options->tracking.motion_check);
   ReadFrameRefinement(yaml, &options->tracking.frame_refinement);
+  ReadScaleAnchor(yaml, &options->scale_anchor);
   yaml.Read("slam.tracking.new_map_after_lost_frames", &options->tracking.new_map_after_lost_frames);
   options->Check();
 }

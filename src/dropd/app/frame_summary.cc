@@ -1,0 +1,18 @@
+#include "dropd/app/frame_summary.h"
+
+namespace dropd::app {
+
+void FrameSummary::Add(const FrameLog& f) {
+  ++frames_;
+  if (!f.error.empty() && unusable_++ == 0) first_error_ = f.error;
+  tracked_ += f.state == "ok" || f.state == "weak";
+  weak_ += f.state == "weak";
+  lost_ += f.state == "lost" || f.state == "not_initialized";
+  keyframes_inserted_ += f.keyframe;
+  dropped_by_class_ += f.removed_dynamic;
+  dropped_by_geometry_ += f.dropped_geometry;
+  culled_map_points_ += f.culled_dynamic_points;
+  timings_.Add(f.timings_ms);
+}
+
+}  // namespace dropd::app
