@@ -1,9 +1,7 @@
 #include "dropd/slam/dominant_motion_initializer.h"
 
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
-
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <random>
 
@@ -140,25 +138,18 @@ std::optional<Rigid3d> DominantMotionInitializer::DominantMotion(
   if (c.size() < static_cast<std::size_t>(kSampleSize)) return std::nullopt;
   std::mt19937 rng(static_cast<std::uint32_t>(thresholds_.seed + frame_id));
   std::uniform_int_distribution<std::size_t> pick(0, c.size() - 1);
-  const cv::Mat K = CameraMatrix(camera_);
-  cv::Mat object(kSampleSize, 3, CV_64F), image(kSampleSize, 2, CV_64F);
   std::optional<Rigid3d> best;
   double best_score = -1.0;
+  std::array<Vec3d, kSampleSize> X;
+  std::array<Vec2d, kSampleSize> u;
   for (int it = 0; it < thresholds_.ransac_iterations; ++it) {
     for (int k = 0; k < kSampleSize; ++k) {
       const Correspondence& s = c[pick(rng)];
-      for (int d = 0; d < 3; ++d) object.at<double>(k, d) = s.X[d];
-      image.at<double>(k, 0) = s.u.x();
-      image.at<double>(k, 1) = s.u.y();
+      X[k] = s.X;
+      u[k] = s.u;
     }
-    std::vector<cv::Mat> rvecs, tvecs;
-    if (cv::solveP3P(object, image, K, cv::noArray(), rvecs, tvecs, cv::SOLVEPNP_AP3P) <= 0) {
-      continue;
-    }
-    for (std::size_t s = 0; s < rvecs.size(); ++s) {
-      const std::optional<Rigid3d> T = FromRodrigues(rvecs[s], tvecs[s]);
-      if (!T) continue;
-      const double score = Score(c, *T);
+    for (const Rigid3d& T : SolveP3P(camera_, X, u)) {
+      const double score = Score(c, T);
       if (score > best_score) {
         best = T;
         best_score = score;
@@ -181,15 +172,7 @@ std::optional<Rigid3d> DominantMotionInitializer::Refine(const std::vector<Corre
       image.emplace_back(k.u.x(), k.u.y());
     }
     if (object.size() < static_cast<std::size_t>(kMinRefinePoints)) return std::nullopt;
-    cv::Mat rvec, tvec, R;
-    cv::eigen2cv(Mat3d(T.rotation().toRotationMatrix()), R);
-    cv::Rodrigues(R, rvec);
-    cv::eigen2cv(Vec3d(T.translation()), tvec);
-    if (!cv::solvePnP(object, image, CameraMatrix(camera_), cv::noArray(), rvec, tvec,
-                      /*useExtrinsicGuess=*/true, cv::SOLVEPNP_ITERATIVE)) {
-      return std::nullopt;
-    }
-    const std::optional<Rigid3d> refined = FromRodrigues(rvec, tvec);
+    const std::optional<Rigid3d> refined = RefinePnP(camera_, object, image, T);
     if (!refined) return std::nullopt;
     T = *refined;
   }

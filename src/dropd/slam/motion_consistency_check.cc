@@ -1,16 +1,14 @@
 #include "dropd/slam/motion_consistency_check.h"
 
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
-
 #include <algorithm>
+#include <array>
 #include <random>
 
 #include <spdlog/spdlog.h>
 
 #include "dropd/core/errors.h"
-#include "dropd/slam/opencv_pose.h"
 #include "dropd/slam/map_point.h"
+#include "dropd/slam/opencv_pose.h"
 
 namespace dropd::slam {
 namespace {
@@ -148,26 +146,17 @@ std::optional<MotionConsistencyCheck::Hypothesis> MotionConsistencyCheck::BestHy
   std::mt19937 rng(static_cast<std::uint32_t>(options_.seed + frame.id));
   std::uniform_int_distribution<std::size_t> pick(0, voters.size() - 1);
   std::optional<Hypothesis> best;
-  const cv::Mat K = CameraMatrix(camera_);
-  cv::Mat object(kSampleSize, 3, CV_64F), image(kSampleSize, 2, CV_64F);
+  std::array<Vec3d, kSampleSize> X;
+  std::array<Vec2d, kSampleSize> u;
   for (int it = 0; it < options_.ransac_iterations; ++it) {
     for (int k = 0; k < kSampleSize; ++k) {
       const Match& m = matches[voters[pick(rng)]];
-      const Vec3d& X = m.point->position();
-      const Vec2d& u = frame.features->keypoints[m.index];
-      for (int c = 0; c < 3; ++c) object.at<double>(k, c) = X[c];
-      image.at<double>(k, 0) = u.x();
-      image.at<double>(k, 1) = u.y();
+      X[k] = m.point->position();
+      u[k] = frame.features->keypoints[m.index];
     }
-    std::vector<cv::Mat> rvecs, tvecs;
-    if (cv::solveP3P(object, image, K, cv::noArray(), rvecs, tvecs, cv::SOLVEPNP_AP3P) <= 0) {
-      continue;
-    }
-    for (std::size_t s = 0; s < rvecs.size(); ++s) {
-      const std::optional<Rigid3d> T = FromRodrigues(rvecs[s], tvecs[s]);
-      if (!T) continue;
-      const double score = Score(frame, matches, *T);
-      if (!best || score > best->score) best = Hypothesis{*T, score};
+    for (const Rigid3d& T : SolveP3P(camera_, X, u)) {
+      const double score = Score(frame, matches, T);
+      if (!best || score > best->score) best = Hypothesis{T, score};
     }
   }
   // A near mover in front of a far background can be explained by a camera motion that keeps the
@@ -194,17 +183,7 @@ Rigid3d MotionConsistencyCheck::Refine(const Frame& frame, const std::vector<Mat
     image.emplace_back(u.x(), u.y());
   }
   if (object.size() < static_cast<std::size_t>(kMinRefinePoints)) return T;
-  cv::Mat rvec, tvec;
-  const Mat3d R = T.rotation().toRotationMatrix();
-  cv::Mat Rcv;
-  cv::eigen2cv(R, Rcv);
-  cv::Rodrigues(Rcv, rvec);
-  cv::eigen2cv(Vec3d(T.translation()), tvec);
-  if (!cv::solvePnP(object, image, CameraMatrix(camera_), cv::noArray(), rvec, tvec,
-                    /*useExtrinsicGuess=*/true, cv::SOLVEPNP_ITERATIVE)) {
-    return T;
-  }
-  const std::optional<Rigid3d> refined = FromRodrigues(rvec, tvec);
+  const std::optional<Rigid3d> refined = RefinePnP(camera_, object, image, T);
   // Keep the refinement only if it does not lose consensus.
   if (refined && Score(frame, matches, *refined) >= Score(frame, matches, T)) return *refined;
   return T;
