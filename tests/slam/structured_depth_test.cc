@@ -201,7 +201,13 @@ TEST(StructuredDepthTest, ScaleAnchorPutsTheMapAtTheNetworksScale) {
   };
   const auto [anchored, factor] = run(true);
   const auto [plain, no_factor] = run(false);
-  const double path = PathLength(SyntheticWorld::MakeTrajectory(kFrames, 30.0, 0.8, 0.3));
+  const io::Trajectory truth = SyntheticWorld::MakeTrajectory(kFrames, 30.0, 0.8, 0.3);
+  const double path = PathLength(truth);
+  io::Trajectory frozen = truth;
+  for (auto& pose : frozen) pose.T_world_cam = truth.front().T_world_cam;
+  eval::AteOptions unaligned;
+  unaligned.align = eval::AteOptions::kNone;
+  const double frozen_ate = eval::ComputeAte(truth, frozen, unaligned).rmse;
   std::printf("scale anchor: se3 ATE %.1f mm (factor %.3f) vs %.1f mm without, path %.2f m\n",
               1000 * anchored, factor, 1000 * plain, path);
   EXPECT_EQ(no_factor, 1.0);
@@ -209,6 +215,7 @@ TEST(StructuredDepthTest, ScaleAnchorPutsTheMapAtTheNetworksScale) {
   const double bound = 0.01 * path;
   EXPECT_LT(anchored, bound);
   EXPECT_GT(plain, 3.0 * bound) << "the map kept the network's scale without the anchor: test too easy";
+  EXPECT_GT(frozen_ate, 5.0 * bound) << "a frozen camera must fail the bound";
 }
 
 }  // namespace

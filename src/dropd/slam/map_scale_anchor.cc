@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "dropd/core/assert.h"
 #include "dropd/core/errors.h"
 #include "dropd/slam/keyframe.h"
 #include "dropd/slam/map_point.h"
@@ -41,20 +42,18 @@ void ScaleAnchorOptions::Check() const {
     throw ConfigError("slam.scale_anchor.min_correction", "must be in [0, 1)");
   if (!(max_correction > 0.0 && max_correction <= 2.0))
     throw ConfigError("slam.scale_anchor.max_correction", "must be in (0, 2]");
-  if (!(reference_factor > 0.0 && std::isfinite(reference_factor))) {
-    throw ConfigError("slam.depth_scale.global_factor", "must be a positive number");
-  }
 }
 
 MapScaleAnchor::MapScaleAnchor(const ScaleAnchorOptions& options) : options_(options) {
   options_.Check();
 }
 
-std::optional<double> MapScaleAnchor::Estimate(const Map& map) const {
+std::optional<double> MapScaleAnchor::Estimate(const Map& map, double reference_factor) const {
+  DROPD_ASSERT(reference_factor > 0.0, "the depth-scale options check the global factor");
   std::vector<double> votes;
   for (const KeyFrame* kf : map.KeyFrames()) {
     if (kf->IsBad()) continue;
-    std::vector<double> ratios = LogRatios(*kf, options_.reference_factor);
+    std::vector<double> ratios = LogRatios(*kf, reference_factor);
     if (static_cast<int>(ratios.size()) < options_.min_samples_per_keyframe) continue;
     votes.push_back(Median(ratios));
   }

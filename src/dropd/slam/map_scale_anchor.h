@@ -29,9 +29,6 @@ struct ScaleAnchorOptions {
   int min_keyframes = 10;
   double min_correction = 0.002;  // |scale - 1| below this: not worth touching the map
   double max_correction = 0.3;    // |log scale| above this: a sign of failure, refuse
-  // Factor the raw predictions are multiplied by before the comparison: the depth-scale mode's
-  // global factor (1 in raw mode), so a user-given scale calibration is respected.
-  double reference_factor = 1.0;
 
   void Check() const;  // ConfigError naming slam.scale_anchor.<key>
 };
@@ -41,8 +38,10 @@ class MapScaleAnchor {
   explicit MapScaleAnchor(const ScaleAnchorOptions& options);
 
   // Factor s such that s x map depth matches the network's (median over keyframes); nullopt with
-  // too few voting keyframes. Requires the map lock.
-  std::optional<double> Estimate(const Map& map) const;
+  // too few voting keyframes. `reference_factor` multiplies the raw predictions first: the
+  // depth-scale mode's global factor (1 in raw mode), so a user's scale calibration is respected.
+  // Requires the map lock.
+  std::optional<double> Estimate(const Map& map, double reference_factor = 1.0) const;
   // Whether `scale` passes min_correction / max_correction.
   bool Accepts(double scale) const;
   // Scales every point and keyframe translation of `map` by `scale`. Requires the map lock; the

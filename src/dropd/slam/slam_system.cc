@@ -139,12 +139,11 @@ void SlamSystem::Finish() {
 
 void SlamSystem::AnchorScale() {
   if (depth_is_sensor_ || !options_.scale_anchor.enabled) return;
-  ScaleAnchorOptions anchor_options = options_.scale_anchor;
   const DepthScaleOptions& depth_scale = options_.tracking.depth_scale;
   // Raw predictions are the metric reference, times the user's calibration if one was given.
-  anchor_options.reference_factor = depth_scale.mode == DepthScaleMode::kRaw ? 1.0 : depth_scale.global_factor;
-  const MapScaleAnchor anchor(anchor_options);
-  const std::optional<double> scale = anchor.Estimate(*map_);
+  const double reference = depth_scale.mode == DepthScaleMode::kRaw ? 1.0 : depth_scale.global_factor;
+  const MapScaleAnchor anchor(options_.scale_anchor);
+  const std::optional<double> scale = anchor.Estimate(*map_, reference);
   if (!scale) {
     spdlog::info("scale anchor: too few keyframes with predicted depth; map scale left as it is");
     return;
