@@ -109,6 +109,8 @@ int main(int argc, char** argv) {
   int levels = 5;
   double scale_factor = 1.2;
   double base_scale = 1.0;
+  bool compare_direct = false;
+  bool skip_orb = false;
   app.add_option("--clip", clip, "TUM folder (default $DROPD_DATA/rgbd_dataset_freiburg1_xyz)");
   app.add_option("--budgets", budgets, "feature budgets")->delimiter(',');
   app.add_option("--threads", threads, "Key.Net convolution threads");
@@ -118,6 +120,10 @@ int main(int argc, char** argv) {
   app.add_option("--levels", levels, "Key.Net pyramid levels");
   app.add_option("--scale-factor", scale_factor, "Key.Net pyramid factor");
   app.add_option("--base-scale", base_scale, "Key.Net level-0 downscale (speed trade-off)");
+  app.add_flag(
+      "--compare-direct", compare_direct,
+      "also time Key.Net with the direct convolution only (keypoints.keynet.winograd off)");
+  app.add_flag("--skip-orb", skip_orb, "do not time ORB");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);
 
@@ -145,11 +151,19 @@ int main(int argc, char** argv) {
     std::snprintf(name, sizeof(name), "keynet %d lv x%.2f base 1/%.2g, %d thr", levels,
                   scale_factor, base_scale, threads);
     PrintRow(name, budget, Run(*keynet, frames, budget, repeat));
+    if (compare_direct) {
+      options.keynet.winograd = false;
+      auto direct = dropd::perception::MakeKeypointDetector(options);
+      PrintRow("keynet, direct convolution only", budget, Run(*direct, frames, budget, repeat));
+      options.keynet.winograd = true;
+      PrintRow(name, budget, Run(*keynet, frames, budget, repeat));  // again: load drifts
+    }
     if (independent) {
       options.keynet.scale_factor = 1.25;  // not a power of 1.2: one network pass per level
       auto slow = dropd::perception::MakeKeypointDetector(options);
       PrintRow("keynet 5 lv x1.25 (per level)", budget, Run(*slow, frames, budget, repeat));
     }
+    if (skip_orb) continue;
     options.detector = "orb";
     auto orb = dropd::perception::MakeKeypointDetector(options);
     PrintRow("orb 8 lv x1.2", budget, Run(*orb, frames, budget, repeat));

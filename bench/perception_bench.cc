@@ -39,6 +39,7 @@ struct Args {
   int threads = 0;
   int repeat = 1;
   int max_frames = 0;
+  bool no_simplify = false;  // load the ONNX graphs as they are (BackendOptions::simplify_graph)
 };
 
 dropd::io::InputFrame Frame(const cv::Mat& image, std::size_t index) {
@@ -70,8 +71,9 @@ dropd::bench::TimingSummary TimeFrames(
 
 std::unique_ptr<perception::DepthEstimator> MakeDepth(const Args& args, const std::string& kind) {
   if (kind == "fastdepth") {
-    return std::make_unique<perception::NetworkDepthEstimator>(
-        perception::FastDepthOptions(args.models));
+    perception::NetworkDepthEstimator::Options options = perception::FastDepthOptions(args.models);
+    options.backend.simplify_graph = !args.no_simplify;
+    return std::make_unique<perception::NetworkDepthEstimator>(options);
   }
   auto options = perception::DepthAnythingV2MetricOptions(args.vit_model);
   options.backend.num_threads = args.threads;
@@ -87,6 +89,7 @@ std::unique_ptr<perception::InstanceSegmenter> MakeSegmenter(const Args& args,
   if (kind == "selfie") {
     perception::SelfieSegmenterOptions options;
     options.model_path = args.models + "/" + dropd::kSelfieModel;
+    options.backend.simplify_graph = !args.no_simplify;
     return std::make_unique<perception::SelfieSegmenter>(options);
   }
   perception::YoloSegmenterOptions options;
@@ -94,6 +97,7 @@ std::unique_ptr<perception::InstanceSegmenter> MakeSegmenter(const Args& args,
       args.yolo_model.empty() ? args.models + "/" + dropd::kYoloSegModel : args.yolo_model;
   options.input_width = args.yolo_size.at(0);
   options.input_height = args.yolo_size.at(1);
+  options.backend.simplify_graph = !args.no_simplify;
   return std::make_unique<perception::YoloSegmenter>(options);
 }
 
@@ -182,6 +186,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", args.threads, "cv::setNumThreads / torch threads (0 = default)");
   app.add_option("--repeat", args.repeat, "passes over the clip");
   app.add_option("--max-frames", args.max_frames, "use only the first N frames (0 = all)");
+  app.add_flag("--no-simplify", args.no_simplify,
+               "load the ONNX graphs as shipped (no in-memory graph simplification)");
   CLI11_PARSE(app, argc, argv);
   dropd::SetupLogging(dropd::LogLevel::kQuiet);
   if (args.clip.empty() && dropd::DataRoot()) {

@@ -41,10 +41,11 @@ slam:
   loop:
     enabled: true
   # DropD's back-end additions off, as in ORB-SLAM3's RGB-D mode: keyframes when tracking < 75 % of
-  # the reference's points, frames keep their tracked poses, keyframes are culled once three others
-  # see their points, and the final map is not rescaled to the network.
+  # the reference's points (not for baseline alone), frames keep their tracked poses, keyframes are
+  # culled once three others see their points, and the final map is not rescaled to the network.
   tracking:
     keyframe_tracked_ratio_predicted: 0.75
+    keyframe_baseline_ratio_predicted: 0.0
   frame_refinement:
     enabled: false
   mapping:

@@ -5,6 +5,10 @@
 #       --base configs/tum_fr1.yaml --configs default,configs/realtime.yaml
 # Measured side by side with today's defaults in docs/benchmarks.md ("dropd bench speed").
 # Every key is documented in docs/configuration.md.
+# Two speed-ups need no key here because they are on by default and exact up to float rounding
+# (docs/benchmarks.md "2026-12-18, stop 14"): FastDepth's and YOLO's ONNX graphs are simplified in
+# memory before OpenCV loads them (`*.backend.simplify_graph`, FastDepth ~30 % less CPU), and
+# Key.Net's 8-channel layers use Winograd F(4, 5) on AVX-512 CPUs (`keypoints.keynet.winograd`).
 depth:
   backend:
     # One OpenCV DNN thread per network: the three front-end modules already run concurrently on

@@ -37,6 +37,12 @@ void ExpectPaperSettings(const RunConfig& c) {
   EXPECT_FALSE(c.slam.tracking.depth_reliability.enabled);
   EXPECT_EQ(c.slam.tracking.depth_scale.mode, slam::DepthScaleMode::kRaw);
   EXPECT_TRUE(c.slam.loop.enabled);
+  // DropD's own back-end additions are off: "unmodified ORB-SLAM3" stays what it says.
+  EXPECT_DOUBLE_EQ(c.slam.tracking.keyframe_tracked_ratio_predicted, 0.75);
+  EXPECT_DOUBLE_EQ(c.slam.tracking.keyframe_baseline_ratio_predicted, 0.0);
+  EXPECT_FALSE(c.slam.tracking.frame_refinement.enabled);
+  EXPECT_EQ(c.slam.mapping.redundant_min_observers_predicted, 3);
+  EXPECT_FALSE(c.slam.scale_anchor.enabled);
   // Logged with the run (LogRunConfig prints this JSON).
   const nlohmann::json j = RunConfigToJson(c);
   EXPECT_EQ(j["keypoints"]["keynet_nms_size"], 15);

@@ -15,6 +15,7 @@ dropd_add_test_suite(dropd_perception_tests
     network_depth_estimator_test.cc
     orb_descriptor_extractor_test.cc
     non_max_suppression_test.cc
+    onnx_graph_simplifier_test.cc
     perception_factory_test.cc
     scaled_depth_estimator_test.cc
     selfie_segmenter_test.cc

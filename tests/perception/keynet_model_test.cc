@@ -140,6 +140,88 @@ TEST(KeyNetModelTest, ConvolutionMatchesDirectSum) {
   }
 }
 
+#define REQUIRE_WINOGRAD()                                                    \
+  if (!KeyNetWinograd::Available()) {                                         \
+    GTEST_SKIP() << "this CPU has no AVX-512: the Winograd path is not used"; \
+  }
+
+TEST(KeyNetModelTest, WinogradConvolutionMatchesDirectSum) {
+  // 200 columns: Winograd does 128 + 64 (both register-block widths), the direct kernel the last
+  // 16; 23 rows exercise the ring of transformed rows past its wrap. Against a double-precision
+  // direct sum at the corners, the Winograd / direct seam and inside, and everywhere against the
+  // direct kernel.
+  REQUIRE_WINOGRAD();
+  constexpr int kRows = 23;
+  constexpr int kCols = 200;
+  KeyNetConvLayer layer;
+  layer.in_channels = 10;
+  layer.out_channels = 8;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < 10 * 8 * 25; ++i) layer.weights.push_back(u(rng));
+  for (int i = 0; i < 8; ++i) layer.bias.push_back(u(rng));
+  KeyNetTensor in(10, kRows, kCols);
+  for (int c = 0; c < 10; ++c) {
+    cv::Mat plane = in.Plane(c);
+    cv::RNG(100 + c).fill(plane, cv::RNG::UNIFORM, -1.0, 1.0);
+  }
+  const KeyNetConv winograd(layer, /*relu=*/false, ConvIsa::kAvx512, /*winograd=*/true);
+  const KeyNetConv direct(layer, /*relu=*/false, ConvIsa::kAvx512, /*winograd=*/false);
+  ASSERT_TRUE(winograd.uses_winograd());
+  ASSERT_FALSE(direct.uses_winograd());
+  KeyNetTensor out;
+  KeyNetTensor reference;
+  winograd.Run(in, &out);
+  direct.Run(in, &reference);
+  for (const auto& [o, y, x] : {std::tuple{0, 0, 0},
+                                {7, 22, 199},
+                                {3, 11, 127},
+                                {4, 11, 128},
+                                {5, 0, 191},
+                                {6, 22, 192},
+                                {2, 21, 63},
+                                {1, 1, 64}}) {
+    double sum = layer.bias[o];
+    for (int c = 0; c < 10; ++c) {
+      for (int ky = 0; ky < 5; ++ky) {
+        for (int kx = 0; kx < 5; ++kx) {
+          const int sy = y + ky - 2;
+          const int sx = x + kx - 2;
+          if (sy < 0 || sy >= kRows || sx < 0 || sx >= kCols) continue;
+          sum += layer.Weight(o, c, ky, kx) * in.Plane(c).at<float>(sy, sx);
+        }
+      }
+    }
+    EXPECT_NEAR(out.Plane(o).at<float>(y, x), sum, 1e-4) << o << " " << y << " " << x;
+  }
+  for (int o = 0; o < 8; ++o) EXPECT_LE(MaxAbsDiff(out.Plane(o), reference.Plane(o)), 1e-4) << o;
+  // The padding the next layer reads must stay zero behind the last column.
+  EXPECT_EQ(out.data()[static_cast<std::size_t>(out.stride()) * 4 + 2 + kCols], 0.0f);
+}
+
+TEST(KeyNetModelTest, WinogradScoreMapEqualsDirectOnRealFrame) {
+  // The optimised network against the straightforward one (direct 5x5 sums) on a real 640 x 480
+  // frame: the whole score map, all three internal levels.
+  DROPD_REQUIRE_MODEL(weights, kKeyNetModel);
+  DROPD_REQUIRE_DATA(clip, kTumFr1XyzClip);
+  REQUIRE_WINOGRAD();
+  const auto frames = testing::ClipRgbFrames(clip);
+  ASSERT_FALSE(frames.empty());
+  const cv::Mat gray = testing::LoadGray(frames.back());
+  const KeyNetWeights w = KeyNetWeights::Load(weights);
+  KeyNetModel::Options direct_options;
+  direct_options.winograd = false;
+  const cv::Mat fast = KeyNetModel(w, {}).ScoreMap(gray);
+  const cv::Mat direct = KeyNetModel(w, direct_options).ScoreMap(gray);
+  double max_score = 0.0;
+  cv::minMaxLoc(direct, nullptr, &max_score);
+  const double diff = MaxAbsDiff(fast, direct);
+  std::cout << "[ keynet ] Winograd vs direct, last clip frame: max diff " << diff << ", max score "
+            << max_score << "\n";
+  EXPECT_GT(max_score, 1.0);
+  EXPECT_LE(diff, 1e-5 * max_score);
+}
+
 TEST(KeyNetModelTest, LevelSizesFollowPythonFloorDivision) {
   EXPECT_EQ(KeyNetModel::PyrDownSize({640, 480}), cv::Size(533, 400));
   EXPECT_EQ(KeyNetModel::PyrDownSize({533, 400}), cv::Size(444, 333));

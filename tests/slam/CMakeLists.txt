@@ -14,6 +14,7 @@ dropd_add_test_suite(dropd_slam_tests
     map_serializer_test.cc
     map_test.cc
     motion_consistency_check_test.cc
+    motion_region_growth_test.cc
     multi_map_test.cc
     pose_optimizer_test.cc
     slam_system_test.cc

@@ -87,6 +87,7 @@ struct Outcome {
   std::optional<MotionInitResult> result;
   int decided_at = -1;
   std::vector<int> anchor_landmarks;
+  std::vector<int> deciding_landmarks;
 };
 
 Outcome RunInitializer(const Scene& s, const MotionInitOptions& options, int frames) {
@@ -96,7 +97,10 @@ Outcome RunInitializer(const Scene& s, const MotionInitOptions& options, int fra
     std::vector<int> indices;
     out.result = init.Add(MakeFrame(s, k, &indices));
     if (k == 0) out.anchor_landmarks = indices;
-    if (out.result) out.decided_at = k;
+    if (out.result) {
+      out.decided_at = k;
+      out.deciding_landmarks = indices;
+    }
   }
   return out;
 }
@@ -124,6 +128,24 @@ TEST(DominantMotionInitializerTest, LeavesTheDenseNearMoverOutAndFollowsTheStati
     EXPECT_LT(error, 0.005) << "frame " << k << " follows the mover";
     EXPECT_GE(static_cast<int>(r.static_matches[k].size()), 30);
   }
+}
+
+TEST(DominantMotionInitializerTest, MarksTheMoversRegionInTheDecidingFrame) {
+  // The mover has moved since the anchor: its region in the deciding frame (which the tracker
+  // keeps out of the keyframe that frame may become) is found where its keypoints are now.
+  const Scene s = BuildScene(60, 500);
+  const Outcome out = RunInitializer(s, MotionInitOptions{}, 10);
+  ASSERT_TRUE(out.result.has_value());
+  const Frame& deciding = out.result->frames.back();
+  ASSERT_EQ(deciding.dynamic.size(), out.deciding_landmarks.size());
+  int mover = 0, mover_flagged = 0, still = 0, still_flagged = 0;
+  for (std::size_t i = 0; i < out.deciding_landmarks.size(); ++i) {
+    const bool moving = s.landmarks[out.deciding_landmarks[i]].mover;
+    (moving ? mover : still)++;
+    (moving ? mover_flagged : still_flagged) += deciding.dynamic[i];
+  }
+  EXPECT_GT(mover_flagged, 0.9 * mover) << "the mover would enter the deciding keyframe";
+  EXPECT_LT(still_flagged, 0.05 * still);
 }
 
 TEST(DominantMotionInitializerTest, StaticSceneKeepsEveryKeypoint) {

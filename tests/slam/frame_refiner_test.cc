@@ -129,9 +129,9 @@ TEST_F(FrameRefinerTest, FollowsTheReferenceKeyFrameAndMergedPoints) {
 
 TEST_F(FrameRefinerTest, KeepsTheTrackedPoseWhenTooFewMatchesSurvive) {
   auto matches = ExactMatches(/*with_depth=*/true);
-  for (std::size_t i = 0; i < points_.size() * 6 / 10; ++i) points_[i]->SetBad();
+  for (std::size_t i = 0; i < points_.size() * 8 / 10; ++i) points_[i]->SetBad();
   const Rigid3d tracked = records_[0].T_cam_ref;
-  FrameRefiner refiner(FrameRefinementOptions{}, &optimizer_);  // needs 50 % of the matches
+  FrameRefiner refiner(FrameRefinementOptions{}, &optimizer_);  // needs 30 % of the matches
   refiner.Add(0, 1, std::move(matches));
   EXPECT_EQ(refiner.RefineAll(&records_), 0);
   EXPECT_EQ(refiner.rejected(), 1);
@@ -153,6 +153,67 @@ TEST_F(FrameRefinerTest, KeyFrameIsResolvedOnlyOnceCulled) {
   EXPECT_EQ(culled.RefineAll(&records_), 1);
   const Rigid3d T = records_[0].T_cam_ref * own->ResolvedT_cam_world();
   EXPECT_LT((T.Inverse().translation() - true_T_cam_world_.Inverse().translation()).norm(), 1e-4);
+}
+
+// Predicted depth: half the points are seen by two keyframes (where they truly are), half only by
+// the keyframe that created them from a network that put them 30 % too far along its rays. The
+// frame's matches are the true projections, so only the mature points explain them exactly.
+TEST_F(FrameRefinerTest, PredictedDepthTrustsPointsThatTwoKeyFramesSee) {
+  KeyFrame* second = map_.CreateKeyFrame(1, 0.0, EmptyFeatures(), {}, Rigid3d());
+  const auto matches = ExactMatches(/*with_depth=*/false);
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    points_[i]->AddObservation(keyframe_, static_cast<int>(i));
+    if (i % 2 == 0) {
+      points_[i]->AddObservation(second, static_cast<int>(i));
+    } else {
+      points_[i]->SetPosition(1.3 * points_[i]->position());  // keyframe_ is at the origin
+    }
+  }
+  const auto run = [&](int min_observations, bool sensor) {
+    records_.resize(1);
+    records_.push_back(records_[0]);
+    FrameRefinementOptions options;
+    options.min_point_observations = min_observations;
+    FrameRefiner refiner(options, &optimizer_, sensor);
+    refiner.Add(1, 1, matches);
+    EXPECT_EQ(refiner.RefineAll(&records_), 1);
+    const Rigid3d T = records_[1].T_cam_ref * keyframe_->ResolvedT_cam_world();
+    return (T.Inverse().translation() - true_T_cam_world_.Inverse().translation()).norm();
+  };
+  const double mature = run(2, /*sensor=*/false);
+  const double all = run(0, /*sensor=*/false);
+  const double sensor = run(2, /*sensor=*/true);
+  EXPECT_LT(mature, 1e-4);
+  EXPECT_GT(all, 100 * mature + 1e-3) << "young points no longer pull the frame: test too easy";
+  EXPECT_NEAR(sensor, all, 1e-9) << "with sensor depth every match counts";
+}
+
+TEST_F(FrameRefinerTest, FewMaturePointsFallBackToAllMatches) {
+  // Only 10 points (< min_mature_matches) are mature, and they are the wrong ones: solving against
+  // them alone would move the frame; with all 120 the robust solve leaves them out.
+  KeyFrame* second = map_.CreateKeyFrame(1, 0.0, EmptyFeatures(), {}, Rigid3d());
+  const auto matches = ExactMatches(/*with_depth=*/false);
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    points_[i]->AddObservation(keyframe_, static_cast<int>(i));
+    if (i < 10) {
+      points_[i]->AddObservation(second, static_cast<int>(i));
+      points_[i]->SetPosition(1.3 * points_[i]->position());
+    }
+  }
+  const Rigid3d tracked = records_[0].T_cam_ref;
+  const auto run = [&](int min_mature) {
+    records_[0].T_cam_ref = tracked;
+    FrameRefinementOptions options;
+    options.min_mature_matches = min_mature;
+    FrameRefiner refiner(options, &optimizer_);
+    refiner.Add(0, 1, matches);
+    EXPECT_EQ(refiner.RefineAll(&records_), 1);
+    return PositionError();
+  };
+  const double fallback = run(FrameRefinementOptions{}.min_mature_matches);  // 30 > 10
+  const double mature_only = run(10);
+  EXPECT_LT(fallback, 0.01);
+  EXPECT_LT(fallback, 0.3 * mature_only);
 }
 
 TEST_F(FrameRefinerTest, DisabledRefinerKeepsNothing) {
@@ -185,6 +246,12 @@ TEST(FrameRefinementOptionsTest, BadValuesNameTheKey) {
   o = {};
   o.max_shift_m = 0.0;
   EXPECT_NE(message(o).find("slam.frame_refinement.max_shift_m"), std::string::npos);
+  o = {};
+  o.min_point_observations = -1;
+  EXPECT_NE(message(o).find("slam.frame_refinement.min_point_observations"), std::string::npos);
+  o = {};
+  o.min_mature_matches = 2;
+  EXPECT_NE(message(o).find("slam.frame_refinement.min_mature_matches"), std::string::npos);
   EXPECT_EQ(message(FrameRefinementOptions{}), "");
 }
 

@@ -192,6 +192,33 @@ TEST(MotionConsistencyCheckTest, CullsAMapPointAfterRepeatedInconsistency) {
   for (MapPoint* mp : mover_points) EXPECT_TRUE(mp->IsBad());
 }
 
+TEST(MotionConsistencyCheckTest, SeededRegionKeepsAnUnmappedMoverOutUntilItsMemoryEnds) {
+  // The first map left the mover out (dominant_motion_initializer.h): its keypoints have no map
+  // points, so no inconsistent match can find them; only the region carried from the seed can.
+  Scene s;
+  Build(&s, kTrue, 300, 0, Vec3d::Zero(), /*unmatched_mover=*/60);
+  MotionConsistencyOptions o = Enabled();
+  o.region_memory_frames = 2;
+  MotionConsistencyCheck check(o, s.camera, s.pyramid);
+  Frame deciding = MakeFrame(&s, kTrue);
+  for (std::size_t i = 0; i < s.mover.size(); ++i) deciding.dynamic[i] = s.mover[i];
+  check.Seed({}, deciding);
+  std::vector<Counts> counts;
+  for (int k = 0; k <= o.region_memory_frames; ++k) {
+    Frame frame = MakeFrame(&s, kTrue);
+    std::lock_guard lock(s.map.mutex());
+    ASSERT_TRUE(check.Apply(&frame, &s.map).applied);
+    counts.push_back(Count(s, frame));
+  }
+  for (int k = 0; k < o.region_memory_frames; ++k) {
+    EXPECT_EQ(counts[k].mover_flagged, counts[k].mover) << "frame " << k << " after the seed";
+    EXPECT_LE(counts[k].static_flagged, 3);
+  }
+  // Without fresh evidence the region is released (a static cell once flagged gets no map points
+  // that could ever vouch for it).
+  EXPECT_EQ(counts.back().mover_flagged, 0);
+}
+
 TEST(MotionConsistencyCheckTest, OptionsNameTheBadKey) {
   MotionConsistencyOptions o;
   o.cell_px = 0;
@@ -206,6 +233,18 @@ TEST(MotionConsistencyCheckTest, OptionsNameTheBadKey) {
   EXPECT_THROW(o.Check(), ConfigError);
   o = MotionConsistencyOptions{};
   o.max_flagged_fraction = 1.0;
+  EXPECT_THROW(o.Check(), ConfigError);
+  o = MotionConsistencyOptions{};
+  o.region_memory_frames = 0;
+  try {
+    o.Check();
+    FAIL() << "accepted region_memory_frames 0";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("slam.motion_check.region_memory_frames"),
+              std::string::npos);
+  }
+  o = MotionConsistencyOptions{};
+  o.region_depth_ratio = -0.1;
   EXPECT_THROW(o.Check(), ConfigError);
 }
 

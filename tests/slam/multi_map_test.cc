@@ -82,5 +82,48 @@ TEST(MultiMapTest, LossStartsANewMapThatLoopClosingMergesOnRevisit) {
   EXPECT_EQ(components.size(), 1u);
 }
 
+// A map started after a loss sits at the last known pose; its first keyframe must see its own
+// points where it detected them (they were once placed in camera coordinates as if the new map
+// started at the origin).
+TEST(MultiMapTest, ANewMapsFirstKeyFrameSeesItsPointsWhereItDetectedThem) {
+  SyntheticWorldOptions world_options;
+  world_options.depth_noise_rel = 0.005;
+  SyntheticWorld world(world_options);
+  const io::Trajectory truth = SyntheticWorld::MakeOutAndBack(kFrames, 30.0, 1.5, 0.3);
+  SystemOptions options;
+  options.tracking.new_map_after_lost_frames = 30;
+  options.loop.enabled = false;
+  // Bundle adjustment would pull misplaced points back onto their rays (with sensor depth even to
+  // the right place) before anyone looks; the tracker must place them right by itself.
+  options.mapping.local_ba = false;
+  SlamSystem system(options, world.camera(), true, nullptr);
+  std::mt19937 rng(3);
+  const int restart = kLossStart + kLossFrames;
+  for (int i = 0; i <= restart; ++i) {
+    frontend::FeatureFrame frame = world.Observe(i, truth[i]);
+    if (i >= kLossStart && i < restart) frame = Scramble(std::move(frame), rng);
+    system.Track(frame);
+  }
+  std::lock_guard lock(system.map().mutex());
+  ASSERT_GE(system.map().NumComponents(), 2) << "no new map was started after the loss";
+  KeyFrame* first = nullptr;
+  for (KeyFrame* kf : system.map().KeyFrames()) {
+    if (kf->component() != 0 && (first == nullptr || kf->id() < first->id())) first = kf;
+  }
+  ASSERT_NE(first, nullptr);
+  ASSERT_GT(first->T_cam_world().translation().norm(), 0.05) << "the new map started at the origin";
+  int points = 0;
+  double worst = 0.0;
+  for (int i = 0; i < static_cast<int>(first->size()); ++i) {
+    const MapPoint* mp = first->map_point(i);
+    if (mp == nullptr || mp->IsBad()) continue;
+    const Vec2d uv = world.camera().ProjectUndistorted(first->T_cam_world() * mp->position());
+    worst = std::max(worst, (uv - first->features().keypoints[i]).norm());
+    ++points;
+  }
+  EXPECT_GT(points, 50);
+  EXPECT_LT(worst, 1.0) << "px";
+}
+
 }  // namespace
 }  // namespace dropd::slam

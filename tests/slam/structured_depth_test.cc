@@ -59,6 +59,7 @@ struct Setting {
   double yaw_rate = 0.3;
   int num_points = SyntheticWorldOptions{}.num_points;
   double keyframe_tracked_ratio = TrackerOptions{}.keyframe_tracked_ratio_predicted;
+  double keyframe_baseline_ratio = TrackerOptions{}.keyframe_baseline_ratio_predicted;
 };
 
 Outcome RunStructured(const std::string& preset, const Setting& setting = {}) {
@@ -77,6 +78,7 @@ Outcome RunStructured(const std::string& preset, const Setting& setting = {}) {
   options.tracking.frame_refinement.enabled = setting.refine_frames;
   options.mapping.redundant_min_observers_predicted = setting.redundant_min_observers_predicted;
   options.tracking.keyframe_tracked_ratio_predicted = setting.keyframe_tracked_ratio;
+  options.tracking.keyframe_baseline_ratio_predicted = setting.keyframe_baseline_ratio;
   SlamSystem system(options, world.camera(), /*depth_is_sensor=*/false, nullptr);
   Outcome outcome;
   for (int i = 0; i < kFrames; ++i) {
@@ -110,9 +112,9 @@ TEST(StructuredDepthTest, DoubtingBackEndBeatsFixedPriorsOnShapeErrors) {
       kFrames, doubt.path, 1000 * doubt.ate_sim3, 1000 * doubt.keyframe_ate_sim3,
       1000 * fixed.ate_sim3, 1000 * fixed.keyframe_ate_sim3, 1000 * doubt.frozen_ate_sim3);
   EXPECT_EQ(doubt.lost, 0);
-  // Measured (sequential, deterministic): doubt 9.5 mm (18.7 without frame refinement), fixed
-  // 69.6 mm on a 2.31 m path; exact depth gives 2.5-3.2 mm. The bound sits between with margin on
-  // both sides.
+  // Measured (sequential, deterministic): doubt 6.7 mm (9.5 before frames were re-solved against
+  // points two keyframes see, 18.7 without frame refinement), fixed 64.4 mm on a 2.31 m path;
+  // exact depth gives 2.5-3.2 mm. The bound sits between with margin on both sides.
   const double bound = 0.0125 * doubt.path;
   EXPECT_LT(doubt.ate_sim3, bound);
   EXPECT_GT(fixed.ate_sim3, bound) << "the shape error no longer hurts fixed priors: test too easy";
@@ -120,23 +122,25 @@ TEST(StructuredDepthTest, DoubtingBackEndBeatsFixedPriorsOnShapeErrors) {
 }
 
 // slam.depth_noise.point_uncertainty_in_tracking (off by default): weighting each match by its map
-// point's projected depth uncertainty makes the keyframes better and the frames between them worse
-// (measured 2.9 vs 5.5 mm keyframes, 26.9 vs 9.5 mm frames; 47.8 vs 18.7 mm before frame
-// refinement). Pinned here so a change in either
-// direction is noticed and the default revisited.
-TEST(StructuredDepthTest, PointUncertaintyInTrackingTradesFramesForKeyframes) {
+// point's projected depth uncertainty. Until 2026-12-18 it made the keyframes better and the frames
+// worse here (2.9 vs 5.5 mm keyframes, 26.9 vs 9.5 mm frames); since frames are re-solved against
+// points two keyframes see and keyframes follow the baseline, both are better on this world
+// (measured 3.1 vs 6.2 mm keyframes, 4.1 vs 6.7 mm frames) while the photo suite is mixed
+// (corridor 2.3 -> 4.8 mm, room 2.3 -> 2.5, desk 0.8 -> 0.6: docs/results.md), hence still off.
+// Pinned so a change in either direction is noticed and the default revisited.
+TEST(StructuredDepthTest, PointUncertaintyInTrackingHelpsFramesAndKeyframesHere) {
   const Outcome plain = RunStructured("doubt");
   const Outcome weighted = RunStructured("doubt", {.point_uncertainty = true});
   std::printf("point uncertainty in tracking: keyframes %.1f vs %.1f mm, frames %.1f vs %.1f mm\n",
               1000 * weighted.keyframe_ate_sim3, 1000 * plain.keyframe_ate_sim3,
               1000 * weighted.ate_sim3, 1000 * plain.ate_sim3);
-  EXPECT_LT(weighted.keyframe_ate_sim3, plain.keyframe_ate_sim3);
-  EXPECT_GT(weighted.ate_sim3, plain.ate_sim3);
+  EXPECT_LT(weighted.keyframe_ate_sim3, 0.8 * plain.keyframe_ate_sim3);
+  EXPECT_LT(weighted.ate_sim3, 0.8 * plain.ate_sim3);
 }
 
 // slam.frame_refinement: frames between keyframes re-solved against the map once local BA has
 // settled the points they matched. Without it the frames keep the error of the young, network-
-// placed points they were tracked against.
+// placed points they were tracked against (measured 6.7 vs 14.4 mm).
 TEST(StructuredDepthTest, FrameRefinementBringsFramesTowardsTheirKeyFrames) {
   const Outcome refined = RunStructured("doubt");
   const Outcome tracked = RunStructured("doubt", {.refine_frames = false});
@@ -165,6 +169,27 @@ TEST(StructuredDepthTest, PredictedDepthKeepsKeyFramesThatThreeOthersSee) {
   EXPECT_LT(kept.culled_keyframes, orb.culled_keyframes);
   EXPECT_GT(kept.keyframes, orb.keyframes);
   EXPECT_LT(kept.ate_sim3, 0.8 * orb.ate_sim3);
+}
+
+// slam.tracking.keyframe_baseline_ratio_predicted: a keyframe once the camera has moved 5 % of the
+// scene depth from the last one, so the views triangulate what the network got wrong. On a wide
+// ellipse (1.5 m, 4.3 m of path) the tracked-ratio rule alone made 9 keyframes and 37.4 mm sim3,
+// with the baseline rule 106 keyframes and 1.8 mm (measured; on the 0.8 m ellipse 6.7 vs 7.0 mm,
+// and with yaw 0.05 rad/s 5.0 vs 4.4 mm: the rule is no gain where the tracked ratio already
+// inserts keyframes often).
+TEST(StructuredDepthTest, WideBaselineKeyFramesLetTheViewsCorrectTheNetwork) {
+  const Outcome wide = RunStructured("doubt", {.radius = 1.5, .keyframe_baseline_ratio = 0.05});
+  const Outcome tracked_only =
+      RunStructured("doubt", {.radius = 1.5, .keyframe_baseline_ratio = 0.0});
+  std::printf(
+      "baseline keyframes on / off: %zu / %zu keyframes, %.1f / %.1f mm (keyframes %.1f / "
+      "%.1f mm)\n",
+      wide.keyframes, tracked_only.keyframes, 1000 * wide.ate_sim3, 1000 * tracked_only.ate_sim3,
+      1000 * wide.keyframe_ate_sim3, 1000 * tracked_only.keyframe_ate_sim3);
+  EXPECT_EQ(wide.lost, 0);
+  EXPECT_GT(wide.keyframes, tracked_only.keyframes);
+  EXPECT_LT(wide.ate_sim3, 0.002 * wide.path);
+  EXPECT_LT(wide.ate_sim3, 0.25 * tracked_only.ate_sim3);
 }
 
 // slam.scale_anchor: with map-consistent depth scale the first keyframe fixes the map's scale;
@@ -214,7 +239,8 @@ TEST(StructuredDepthTest, ScaleAnchorPutsTheMapAtTheNetworksScale) {
   EXPECT_NEAR(factor, 1.0 / 0.85, 0.03);
   const double bound = 0.01 * path;
   EXPECT_LT(anchored, bound);
-  EXPECT_GT(plain, 3.0 * bound) << "the map kept the network's scale without the anchor: test too easy";
+  EXPECT_GT(plain, 3.0 * bound)
+      << "the map kept the network's scale without the anchor: test too easy";
   EXPECT_GT(frozen_ate, 5.0 * bound) << "a frozen camera must fail the bound";
 }
 

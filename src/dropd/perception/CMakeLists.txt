@@ -13,6 +13,7 @@ set(DROPD_PERCEPTION_SOURCES
   keynet_detector.cc
   keynet_model.cc
   keynet_weights.cc
+  keynet_winograd.cc
   keypoint_coverage.cc
   keypoint_factory.cc
   keypoint_pyramid.cc
@@ -20,6 +21,8 @@ set(DROPD_PERCEPTION_SOURCES
   letterbox.cc
   network_depth_estimator.cc
   non_max_suppression.cc
+  onnx_graph_node.cc
+  onnx_graph_simplifier.cc
   onnx_model_editor.cc
   onnx_model_info.cc
   onnx_tensor.cc

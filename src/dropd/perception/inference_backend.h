@@ -35,6 +35,10 @@ struct BackendOptions {
   // are process-wide, so the last backend created decides: with the three modules running
   // concurrently on few cores, 1 thread per module avoids oversubscription.
   int num_threads = 0;
+  // OpenCV DNN only: remove layout noise of TFLite-converted ONNX graphs (cancelling Transposes,
+  // separate Pads, ReLU6 spelled with two Relus and two Subs) in memory before loading; exact up
+  // to float rounding, ~35% less FastDepth time (onnx_graph_simplifier.h). Off: the file as is.
+  bool simplify_graph = true;
 
   // Throws ConfigError naming "<prefix>.kind" etc.
   void Check(const std::string& prefix = "backend") const;

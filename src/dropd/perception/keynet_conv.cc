@@ -34,6 +34,7 @@ struct RowJob {
   int out_channels;
   int vector_cols;  // columns computed: cols rounded up to 16 (the padding absorbs the extra)
   bool relu;
+  int x_begin = 0;  // first column (columns before it were computed elsewhere; SIMD paths only)
 };
 
 void ScalarRow(const RowJob& job) {
@@ -106,7 +107,7 @@ __attribute__((target("avx512f"))) inline void Block512(const RowJob& job, int x
 
 template <int NO, int NB, int NR>
 __attribute__((target("avx512f"))) void Row512(const RowJob& job) {
-  int x = 0;
+  int x = job.x_begin;
   for (; x + 16 * NB <= job.vector_cols; x += 16 * NB) Block512<NO, NB, NR>(job, x);
   for (; x < job.vector_cols; x += 16) Block512<NO, 1, NR>(job, x);
 }
@@ -154,7 +155,7 @@ __attribute__((target("avx2,fma"))) inline void Block256(const RowJob& job, int 
 
 template <int NO, int NB, int NR>
 __attribute__((target("avx2,fma"))) void Row256(const RowJob& job) {
-  int x = 0;
+  int x = job.x_begin;
   for (; x + 8 * NB <= job.vector_cols; x += 8 * NB) Block256<NO, NB, NR>(job, x);
   for (; x < job.vector_cols; x += 8) Block256<NO, 1, NR>(job, x);
 }
@@ -219,7 +220,7 @@ const char* KeyNetConv::IsaName(ConvIsa isa) {
   return "auto";
 }
 
-KeyNetConv::KeyNetConv(const KeyNetConvLayer& layer, bool relu, ConvIsa isa)
+KeyNetConv::KeyNetConv(const KeyNetConvLayer& layer, bool relu, ConvIsa isa, bool winograd)
     : in_channels_(layer.in_channels),
       out_channels_(layer.out_channels),
       relu_(relu),
@@ -232,6 +233,10 @@ KeyNetConv::KeyNetConv(const KeyNetConvLayer& layer, bool relu, ConvIsa isa)
     return i == ConvIsa::kAvx512 ? 2 : i == ConvIsa::kAvx2 ? 1 : 0;
   };
   isa_ = (isa == ConvIsa::kAuto || rank(isa) > rank(best)) ? best : isa;
+  if (winograd && isa_ == ConvIsa::kAvx512 && out_channels_ == KeyNetWinograd::kOutChannels &&
+      KeyNetWinograd::Available()) {
+    winograd_ = std::make_shared<const KeyNetWinograd>(layer);
+  }
   packed_.resize(layer.weights.size());
   for (int o = 0; o < out_channels_; ++o) {
     for (int c = 0; c < in_channels_; ++c) {
@@ -280,6 +285,14 @@ void KeyNetConv::RunRows(const InputPlanes& in, KeyNetTensor* out, int row_begin
                           KeyNetTensor::kVectorFloats;
   const int pad = KeyNetTensor::kPad;
   const int block = RowsPerBlock(isa_, out_channels_);
+  const int winograd_cols = winograd_ ? KeyNetWinograd::Columns(vector_cols) : 0;
+  if (winograd_cols > 0) {
+    const KeyNetWinograd::Planes planes{
+        in.channels.data(), in.stride,
+        out->data() + static_cast<std::size_t>(pad) * out->stride() + pad, out->plane_floats(),
+        out->stride()};
+    winograd_->Run(planes, row_begin, row_end, winograd_cols, relu_);
+  }
   for (int y = row_begin; y < row_end;) {
     const int rows = y + block <= row_end ? block : 1;
     const RowJob job{in.channels.data(),
@@ -293,7 +306,8 @@ void KeyNetConv::RunRows(const InputPlanes& in, KeyNetTensor* out, int row_begin
                      out->stride(),
                      out_channels_,
                      vector_cols,
-                     relu_};
+                     relu_,
+                     winograd_cols};
     ConvolveRows(isa_, job, rows);
     // The vector tail wrote past the last column; the next layer needs zeros there.
     const std::size_t tail = static_cast<std::size_t>(out->stride() - pad - cols) * sizeof(float);

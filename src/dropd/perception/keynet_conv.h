@@ -8,10 +8,12 @@
 // docs/benchmarks.md). The instruction set is picked at run time (AVX-512, AVX2+FMA, or a
 // portable scalar loop), so the binary needs no -march flag.
 
+#include <memory>
 #include <vector>
 
 #include "dropd/perception/keynet_tensor.h"
 #include "dropd/perception/keynet_weights.h"
+#include "dropd/perception/keynet_winograd.h"
 
 namespace dropd::perception {
 
@@ -21,7 +23,10 @@ class KeyNetConv {
  public:
   // relu: apply max(0, .) to the outputs. isa: kAuto picks the best the CPU supports; a specific
   // value that the CPU lacks falls back to the best available (tests compare paths this way).
-  KeyNetConv(const KeyNetConvLayer& layer, bool relu, ConvIsa isa = ConvIsa::kAuto);
+  // winograd: 8-output layers on AVX-512 use KeyNetWinograd for whole 128-column blocks (the
+  // direct kernel does the rest of each row); false: the direct kernel everywhere.
+  KeyNetConv(const KeyNetConvLayer& layer, bool relu, ConvIsa isa = ConvIsa::kAuto,
+             bool winograd = true);
 
   // Input channels given by pointer, so a convolution can read channels of several tensors (the
   // final layer reads level-0 features in place): channels[c] is padded row 0, column 0 of channel
@@ -39,6 +44,7 @@ class KeyNetConv {
   void Run(const InputPlanes& in, KeyNetTensor* out, int num_threads = 1) const;
 
   ConvIsa isa() const { return isa_; }
+  bool uses_winograd() const { return winograd_ != nullptr; }
   static ConvIsa BestAvailable();
   static const char* IsaName(ConvIsa isa);
 
@@ -51,6 +57,7 @@ class KeyNetConv {
   ConvIsa isa_ = ConvIsa::kScalar;
   std::vector<float> packed_;  // [in][ky][kx][out]: one broadcast per tap and output channel
   std::vector<float> bias_;
+  std::shared_ptr<const KeyNetWinograd> winograd_;  // null: direct kernel only (copies share it)
 };
 
 }  // namespace dropd::perception

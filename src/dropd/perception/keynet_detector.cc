@@ -65,6 +65,7 @@ KeyNetDetector::KeyNetDetector(const Options& options) : options_(options) {
   KeyNetModel::Options model_options;
   model_options.num_threads = options_.num_threads;
   model_options.isa = options_.isa;
+  model_options.winograd = options_.winograd;
   model_ = KeyNetModel::Load(ResolveModel(options_.model_path), model_options);
   chain_step_ = ChainStep(options_.scale_factor);
 }

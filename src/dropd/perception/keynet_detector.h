@@ -51,6 +51,9 @@ class KeyNetDetector : public KeypointDetector {
     double level_budget_exponent = 2.0;  // level share ~ scale^-exponent (2 = by area)
     int num_threads = 1;  // convolution row stripes (the front end parallelises modules)
     ConvIsa isa = ConvIsa::kAuto;
+    // Winograd F(4, 5) for the 8-channel layers on AVX-512 CPUs: same scores up to float rounding,
+    // ~15% less Key.Net CPU (docs/benchmarks.md, stop 14); false = the direct kernel.
+    bool winograd = true;
     KeypointSelectionOptions selection;
 
     void Check() const;  // ConfigError "keypoints.keynet.*"

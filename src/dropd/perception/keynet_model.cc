@@ -49,9 +49,9 @@ void CheckImage(const cv::Mat& image) {
 }  // namespace
 
 KeyNetModel::KeyNetModel(const KeyNetWeights& weights, const Options& options)
-    : options_(options), last_(weights.last, /*relu=*/true, options.isa) {
+    : options_(options), last_(weights.last, /*relu=*/true, options.isa, options.winograd) {
   for (const KeyNetConvLayer& layer : weights.learnable)
-    learnable_.emplace_back(layer, true, options.isa);
+    learnable_.emplace_back(layer, true, options.isa, options.winograd);
   // Away from the zero padding a constant image's score is one value; read it at the centre.
   constexpr int kFlatSide = 32;
   const cv::Mat flat(kFlatSide, kFlatSide, CV_32FC1, cv::Scalar(0.5f));

@@ -51,6 +51,9 @@ class KeyNetModel {
   struct Options {
     int num_threads = 1;           // row stripes per convolution (1 = calling thread only)
     ConvIsa isa = ConvIsa::kAuto;  // instruction set of the convolutions (tests pin it)
+    // 8-output layers by Winograd F(4, 5) on AVX-512 (keynet_winograd.h; same scores up to float
+    // rounding, layers 1.3-1.5x faster); false: the direct kernel only.
+    bool winograd = true;
   };
 
   KeyNetModel(const KeyNetWeights& weights, const Options& options);

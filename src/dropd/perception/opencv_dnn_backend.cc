@@ -3,8 +3,13 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <iterator>
 
 #include "dropd/core/errors.h"
+#include "dropd/perception/onnx_graph_simplifier.h"
+#include "dropd/perception/proto_wire_reader.h"
 #include "dropd/perception/tensor_utils.h"
 
 namespace dropd::perception {
@@ -21,6 +26,14 @@ bool OpencvDnnBackend::CudaAvailable() {
 
 void OpencvDnnBackend::Load(const std::string& model_path) {
   model_path_ = model_path;
+  if (options_.simplify_graph) {
+    std::ifstream file(model_path, std::ios::binary);
+    std::string model((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    if (!file.bad() && !model.empty()) {
+      LoadFromMemory(model_path, model);
+      return;
+    }
+  }
   const OnnxModelInfo info = ReadOnnxModelInfo(model_path);  // throws ModelError
   if (info.inputs.empty()) throw ModelError(model_path, "the ONNX graph declares no inputs");
   try {
@@ -31,14 +44,42 @@ void OpencvDnnBackend::Load(const std::string& model_path) {
   Finish(info);
 }
 
+// The simplified graph; empty when nothing matched or the rewrite failed (a model DropD cannot
+// simplify still loads as it is).
+std::string OpencvDnnBackend::Simplified(const std::string& model) const {
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    OnnxGraphSimplification s = OnnxGraphSimplifier({}).Simplify(model);
+    if (!s.changed()) return {};
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    spdlog::info("opencv-dnn: simplified {} in {:.0f} ms: {}", model_path_, ms, s.Summary());
+    return std::move(s.model);
+  } catch (const ProtoWireError& e) {
+    spdlog::warn("opencv-dnn: cannot simplify {} ({}); loading it as it is", model_path_, e.what());
+    return {};
+  }
+}
+
 void OpencvDnnBackend::LoadFromMemory(const std::string& model_path, const std::string& model) {
   model_path_ = model_path;
   const OnnxModelInfo info = ReadOnnxModelInfoFromBytes(model, model_path);
   if (info.inputs.empty()) throw ModelError(model_path, "the ONNX graph declares no inputs");
+  const std::string simplified = options_.simplify_graph ? Simplified(model) : std::string();
+  const std::string& bytes = simplified.empty() ? model : simplified;
   try {
-    net_ = cv::dnn::readNetFromONNX(model.data(), model.size());
+    net_ = cv::dnn::readNetFromONNX(bytes.data(), bytes.size());
   } catch (const cv::Exception& e) {
-    throw ModelError(model_path, std::string("OpenCV DNN cannot load it: ") + e.what());
+    if (&bytes == &model) {
+      throw ModelError(model_path, std::string("OpenCV DNN cannot load it: ") + e.what());
+    }
+    spdlog::warn("opencv-dnn: OpenCV cannot load the simplified {}; loading it as it is",
+                 model_path);
+    try {
+      net_ = cv::dnn::readNetFromONNX(model.data(), model.size());
+    } catch (const cv::Exception& e2) {
+      throw ModelError(model_path, std::string("OpenCV DNN cannot load it: ") + e2.what());
+    }
   }
   Finish(info);
 }

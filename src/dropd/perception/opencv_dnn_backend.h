@@ -21,7 +21,8 @@ class OpencvDnnBackend : public InferenceBackend {
 
   void Load(const std::string& model_path) override;
   // Loads a serialized ONNX model from memory (e.g. a copy rewritten for another input size);
-  // `model_path` names it in logs and errors and is what ModelPath() returns.
+  // `model_path` names it in logs and errors and is what ModelPath() returns. Both loads simplify
+  // the graph first unless BackendOptions::simplify_graph is off (onnx_graph_simplifier.h).
   void LoadFromMemory(const std::string& model_path, const std::string& model);
   std::vector<TensorInfo> Inputs() const override { return inputs_; }
   std::vector<TensorInfo> Outputs() const override { return outputs_; }
@@ -33,6 +34,7 @@ class OpencvDnnBackend : public InferenceBackend {
   static bool CudaAvailable();
 
  private:
+  std::string Simplified(const std::string& model) const;
   void Finish(const OnnxModelInfo& info);
   void SelectDevice();
   void ResolveOutputLayerNames();

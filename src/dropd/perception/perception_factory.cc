@@ -43,6 +43,7 @@ NetworkDepthEstimator::Options NetworkOptionsFor(const DepthEstimatorOptions& op
   if (options.model != "fastdepth") net.backend.kind = BackendKindForModel(options.model);
   net.backend.device = options.device;
   net.backend.num_threads = options.num_threads;
+  net.backend.simplify_graph = options.simplify_graph;
   if (options.range) net.range = *options.range;
   return net;
 }
@@ -102,6 +103,7 @@ std::unique_ptr<InstanceSegmenter> MakeSegmenter(const SegmenterOptions& options
     selfie.backend.kind = "opencv";
     selfie.backend.device = options.device;
     selfie.backend.num_threads = options.num_threads;
+    selfie.backend.simplify_graph = options.simplify_graph;
     return std::make_unique<SelfieSegmenter>(selfie);
   }
   YoloSegmenterOptions yolo = options.yolo;
@@ -115,6 +117,7 @@ std::unique_ptr<InstanceSegmenter> MakeSegmenter(const SegmenterOptions& options
   }
   yolo.backend.device = options.device;
   yolo.backend.num_threads = options.num_threads;
+  yolo.backend.simplify_graph = options.simplify_graph;
   return std::make_unique<YoloSegmenter>(yolo);
 }
 

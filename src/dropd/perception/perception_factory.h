@@ -31,6 +31,7 @@ struct DepthEstimatorOptions {
   std::optional<DepthRangeOptions> range;
   std::string device = "cpu";             // depth.backend.device
   int num_threads = 0;                    // depth.backend.num_threads (0 = library default)
+  bool simplify_graph = true;             // depth.backend.simplify_graph (OpenCV DNN only)
   ScaledDepthEstimator::Options scaling;  // depth.scaling, depth.global_scale
 
   // Throws ConfigError naming "depth.<key>".
@@ -45,6 +46,7 @@ struct SegmenterOptions {
   SelfieSegmenterOptions selfie;  // segmentation.mask_threshold, ...
   std::string device = "cpu";     // segmentation.backend.device
   int num_threads = 0;            // segmentation.backend.num_threads
+  bool simplify_graph = true;     // segmentation.backend.simplify_graph (OpenCV DNN only)
 
   // Throws ConfigError naming "segmentation.<key>".
   void Check() const;

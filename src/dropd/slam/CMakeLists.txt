@@ -29,6 +29,8 @@ dropd_add_layer(slam
     map_serializer.cc
     matcher_options.cc
     motion_consistency_check.cc
+    motion_consistency_options.cc
+    motion_region_growth.cc
     frame_refiner.cc
     map_scale_anchor.cc
     opencv_pose.cc
@@ -43,6 +45,7 @@ dropd_add_layer(slam
     tracker.cc
     tracker_refinement.cc
     tracker_depth.cc
+    tracker_keyframe.cc
     tracker_motion_init.cc
     dominant_motion_initializer.cc
     triangulation.cc

@@ -79,9 +79,9 @@ struct DepthNoiseOptions {
   // Tracking: a map point placed by one keyframe's network depth is uncertain along that
   // keyframe's ray (sigma_d, less once other keyframes triangulate it); that uncertainty, projected
   // into the tracked frame, is added to the match's pixel variance, so frames far from a point's
-  // keyframe lean on triangulated points rather than on the network's guesses. Off by default:
-  // on StructuredDepthTest it made keyframes better (7 vs 16 mm) but frames worse (43 vs 23 mm),
-  // as fewer keyframes were inserted and frames far from them drifted.
+  // keyframe lean on triangulated points rather than on the network's guesses. Off by default: on
+  // the photo suite it is mixed (corridor 2.3 -> 4.8 mm sim3, desk 0.8 -> 0.6, room 2.3 -> 2.5;
+  // docs/results.md), though on StructuredDepthTest it now helps frames and keyframes alike.
   bool point_uncertainty_in_tracking = false;
 
   void Check() const;

@@ -197,7 +197,9 @@ double DominantMotionInitializer::MedianInlierDepth(const std::vector<Correspond
 }
 
 std::optional<Rigid3d> DominantMotionInitializer::StaticMotion(const std::vector<Correspondence>& c,
-                                                               std::size_t frame_id) const {
+                                                               std::size_t frame_id,
+                                                               bool* two_motions) const {
+  *two_motions = false;
   const std::optional<Rigid3d> first = RefinedMotion(c, frame_id);
   if (!first) return std::nullopt;
   std::vector<Correspondence> rest;
@@ -214,7 +216,8 @@ std::optional<Rigid3d> DominantMotionInitializer::StaticMotion(const std::vector
                 "({:.2f} m)",
                 frame_id, first_score, first_depth, rival_score, rival_depth);
   // Two motions of similar support: a mover occludes the static scene, so it is the nearer one.
-  if (rival_score >= options_.rival_ratio * first_score && rival_depth > first_depth) return rival;
+  *two_motions = rival_score >= options_.rival_ratio * first_score;
+  if (*two_motions && rival_depth > first_depth) return rival;
   return first;
 }
 
@@ -229,7 +232,8 @@ std::optional<MotionInitResult> DominantMotionInitializer::Add(const Frame& fram
   if (static_cast<int>(frames_.size()) - 1 < options_.frames) return std::nullopt;
   std::optional<Rigid3d> T;
   const std::vector<Correspondence> c = Correspondences(frame, matches_.back());
-  if (static_cast<int>(c.size()) >= options_.min_matches) T = StaticMotion(c, frame.id);
+  bool two_motions = false;
+  if (static_cast<int>(c.size()) >= options_.min_matches) T = StaticMotion(c, frame.id, &two_motions);
   if (!T) {
     spdlog::debug("frame {}: {} matches to anchor frame {}, starting over from this frame",
                   frame.id, c.size(), frames_.front().id);
@@ -238,12 +242,12 @@ std::optional<MotionInitResult> DominantMotionInitializer::Add(const Frame& fram
     matches_.emplace_back();
     return std::nullopt;
   }
-  MotionInitResult result = Decide(*T);
+  MotionInitResult result = Decide(*T, two_motions);
   Reset();
   return result;
 }
 
-MotionInitResult DominantMotionInitializer::Decide(const Rigid3d& T_last) {
+MotionInitResult DominantMotionInitializer::Decide(const Rigid3d& T_last, bool two_motions) {
   const Frame& anchor = frames_.front();
   const std::size_t n = frames_.size();
   std::vector<int> state(anchor.size(), kUnknown);
@@ -290,10 +294,13 @@ MotionInitResult DominantMotionInitializer::Decide(const Rigid3d& T_last) {
       if (!far && state[i] == kConsistent) result.static_matches[f].push_back(matches_[f][k]);
     }
   }
-  if (support >= options_.min_static_support) {
-    const std::vector<bool> left = LeftOut(state);
+  // Without a second rigid motion the inconsistent keypoints are depth errors or mismatches, not
+  // a mover: the per-frame check deals with them once they are map points.
+  if (two_motions && support >= options_.min_static_support) {
+    const std::vector<bool> left = MovingRegion(anchor, state);
     result.frames[0].dynamic = left;
     result.left_out = static_cast<int>(std::count(left.begin(), left.end(), true));
+    result.frames.back().dynamic = DecidingFrameRegion(left, state);
   }
   spdlog::debug("frame {}: dominant motion over {} frames from anchor {}: {} of {} matches "
                 "consistent, {} anchor keypoints left out",
@@ -302,12 +309,28 @@ MotionInitResult DominantMotionInitializer::Decide(const Rigid3d& T_last) {
   return result;
 }
 
-std::vector<bool> DominantMotionInitializer::LeftOut(const std::vector<int>& state) const {
-  const Frame& anchor = frames_.front();
+std::vector<bool> DominantMotionInitializer::DecidingFrameRegion(
+    const std::vector<bool>& left_out, const std::vector<int>& anchor_state) const {
+  // The deciding frame's keypoints take the state of the anchor keypoints they matched: the mover
+  // has moved since the anchor, so its region there is found from where its keypoints are now.
+  const Frame& last = frames_.back();
+  std::vector<int> state(last.size(), kUnknown);
+  for (const auto& [i, j] : matches_.back()) {
+    if (left_out[i]) {
+      state[j] = kInconsistent;
+    } else if (anchor_state[i] == kConsistent) {
+      state[j] = kConsistent;
+    }
+  }
+  return MovingRegion(last, state);
+}
+
+std::vector<bool> DominantMotionInitializer::MovingRegion(const Frame& frame,
+                                                          const std::vector<int>& state) const {
   const std::size_t cells = static_cast<std::size_t>(cols_ * rows_);
   std::vector<int> consistent(cells, 0), inconsistent(cells, 0);
-  for (std::size_t i = 0; i < anchor.size(); ++i) {
-    const int cell = CellOf(anchor.features->keypoints[i]);
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    const int cell = CellOf(frame.features->keypoints[i]);
     consistent[cell] += state[i] == kConsistent;
     inconsistent[cell] += state[i] == kInconsistent;
   }
@@ -330,9 +353,9 @@ std::vector<bool> DominantMotionInitializer::LeftOut(const std::vector<int>& sta
       }
     }
   }
-  std::vector<bool> left(anchor.size(), false);
-  for (std::size_t i = 0; i < anchor.size(); ++i) {
-    const bool in_dynamic_cell = dynamic[CellOf(anchor.features->keypoints[i])] != 0;
+  std::vector<bool> left(frame.size(), false);
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    const bool in_dynamic_cell = dynamic[CellOf(frame.features->keypoints[i])] != 0;
     left[i] = state[i] == kInconsistent || (state[i] == kUnknown && in_dynamic_cell);
   }
   return left;

@@ -14,7 +14,10 @@
 // anchor's 3D keypoints, scored by the image cells each explains (capped per cell: a mover holds
 // many keypoints in few cells, the static scene spans the image). Anchor keypoints inconsistent
 // with the winning motion, in the deciding frame or in any buffered frame, and unmatched ones in
-// the cells those own, are flagged (Frame::dynamic) and left out of the first map. Every buffered
+// the cells those own, are flagged (Frame::dynamic) and left out of the first map, but only when
+// the rest holds a second rigid motion (without one they are depth errors, not a mover; the
+// per-frame check deals with them). The same region in the deciding frame, found from its matches
+// to the keypoints left out, stays out of the keyframe that frame may become. Every buffered
 // frame gets a pose from its matches to the consistent anchor keypoints, so the tracker can fill in
 // the trajectory of the frames it waited for.
 
@@ -62,7 +65,8 @@ using AnchorMatches = std::vector<std::pair<int, int>>;
 
 struct MotionInitResult {
   // The anchor first (its `dynamic` set for the keypoints left out), then each buffered frame up
-  // to the deciding one, as they were added.
+  // to the deciding one, as they were added; the deciding frame's `dynamic` marks the movers'
+  // region there (matched to anchor keypoints left out, and the unmatched keypoints in its cells).
   std::vector<Frame> frames;
   // Per frame: its pose relative to the anchor (identity for the anchor; nullopt where too few
   // consistent matches) and its matches to anchor keypoints consistent with the dominant motion.
@@ -99,18 +103,23 @@ class DominantMotionInitializer {
   std::optional<Rigid3d> RefinedMotion(const std::vector<Correspondence>& c,
                                        std::size_t frame_id) const;
   // The dominant motion, or its rival among the rest when that one is as well supported and
-  // farther away (rival_ratio).
-  std::optional<Rigid3d> StaticMotion(const std::vector<Correspondence>& c,
-                                      std::size_t frame_id) const;
+  // farther away (rival_ratio); `two_motions` says whether such a rival was found.
+  std::optional<Rigid3d> StaticMotion(const std::vector<Correspondence>& c, std::size_t frame_id,
+                                      bool* two_motions) const;
   double MedianInlierDepth(const std::vector<Correspondence>& c, const Rigid3d& T) const;
   double Score(const std::vector<Correspondence>& c, const Rigid3d& T) const;
   double Residual(const Correspondence& c, const Rigid3d& T) const;
   // Iterative PnP from `guess` on the correspondences within `max_px`, twice.
   std::optional<Rigid3d> Refine(const std::vector<Correspondence>& c, const Rigid3d& guess,
                                 double max_px) const;
-  MotionInitResult Decide(const Rigid3d& T_last);
-  // Anchor keypoints to leave out: the inconsistent ones and the unmatched ones in their cells.
-  std::vector<bool> LeftOut(const std::vector<int>& state) const;
+  // Keypoints are left out only where `two_motions` (a mover's rigid motion was found).
+  MotionInitResult Decide(const Rigid3d& T_last, bool two_motions);
+  // Keypoints of `frame` to leave out: the inconsistent ones (per keypoint `state`) and the
+  // unmatched ones in their cells.
+  std::vector<bool> MovingRegion(const Frame& frame, const std::vector<int>& state) const;
+  // The same region in the deciding frame, from its matches to the anchor keypoints left out.
+  std::vector<bool> DecidingFrameRegion(const std::vector<bool>& left_out,
+                                        const std::vector<int>& anchor_state) const;
   int CellOf(const Vec2d& pixel) const;
 
   MotionInitOptions options_;

@@ -29,10 +29,15 @@ void FrameRefinementOptions::Check() const {
   }
   if (!(max_shift_m > 0.0))
     throw ConfigError("slam.frame_refinement.max_shift_m", "must be positive");
+  if (min_point_observations < 0)
+    throw ConfigError("slam.frame_refinement.min_point_observations", "must be >= 0");
+  if (min_mature_matches < 3)
+    throw ConfigError("slam.frame_refinement.min_mature_matches", "must be >= 3");
 }
 
-FrameRefiner::FrameRefiner(const FrameRefinementOptions& options, const PoseOptimizer* optimizer)
-    : options_(options), optimizer_(optimizer) {
+FrameRefiner::FrameRefiner(const FrameRefinementOptions& options, const PoseOptimizer* optimizer,
+                           bool depth_is_sensor)
+    : options_(options), depth_is_sensor_(depth_is_sensor), optimizer_(optimizer) {
   DROPD_ASSERT(optimizer_ != nullptr, "FrameRefiner needs a pose optimizer");
 }
 
@@ -65,13 +70,12 @@ int FrameRefiner::RefineAll(std::vector<TrajectoryRecord>* records) {
   return replaced;
 }
 
-bool FrameRefiner::Refine(const Pending& pending, TrajectoryRecord* record) {
-  if (pending.is_keyframe && record->reference != nullptr && !record->reference->IsBad()) {
-    return false;  // a live keyframe: bundle adjustment owns its pose
-  }
-  if (record->reference == nullptr || pending.matches.size() < 3) return false;
-  std::vector<PoseObservation> observations;
-  observations.reserve(pending.matches.size());
+std::vector<PoseObservation> FrameRefiner::Observations(const Pending& pending,
+                                                        std::size_t* resolved) const {
+  std::vector<PoseObservation> all;
+  std::vector<PoseObservation> mature;
+  all.reserve(pending.matches.size());
+  const int min_observations = depth_is_sensor_ ? 0 : options_.min_point_observations;
   for (const StoredMatch& match : pending.matches) {
     const MapPoint* point = Resolve(match.point);
     if (point == nullptr) continue;
@@ -83,18 +87,33 @@ bool FrameRefiner::Refine(const Pending& pending, TrajectoryRecord* record) {
       obs.depth = match.depth;
       obs.inv_sigma_depth = match.inv_sigma_depth;
     }
-    observations.push_back(obs);
+    all.push_back(obs);
+    if (point->NumObservations() >= min_observations) mature.push_back(obs);
   }
+  *resolved = all.size();
+  const bool enough = static_cast<int>(mature.size()) >= options_.min_mature_matches;
+  return enough ? mature : all;
+}
+
+bool FrameRefiner::Refine(const Pending& pending, TrajectoryRecord* record) {
+  if (pending.is_keyframe && record->reference != nullptr && !record->reference->IsBad()) {
+    return false;  // a live keyframe: bundle adjustment owns its pose
+  }
+  if (record->reference == nullptr || pending.matches.size() < 3) return false;
   const Rigid3d T_cam_world_ref = record->reference->ResolvedT_cam_world();
   const Rigid3d initial = record->T_cam_ref * T_cam_world_ref;
-  const double needed = options_.min_inlier_ratio * static_cast<double>(pending.matches.size());
-  if (static_cast<double>(observations.size()) < needed) {
+  // Too many of the frame's points culled or merged away: the map around it changed too much.
+  std::size_t resolved = 0;
+  const std::vector<PoseObservation> observations = Observations(pending, &resolved);
+  const double ratio = options_.min_inlier_ratio;
+  if (static_cast<double>(resolved) < ratio * static_cast<double>(pending.matches.size())) {
     ++rejected_;
     return false;
   }
   const PoseOptimizationResult result = optimizer_->Optimize(initial, observations);
   const double shift =
       (result.T_cam_world.Inverse().translation() - initial.Inverse().translation()).norm();
+  const double needed = ratio * static_cast<double>(observations.size());
   if (!result.T_cam_world.IsFinite() || result.num_inliers < needed ||
       !(shift < options_.max_shift_m)) {
     ++rejected_;

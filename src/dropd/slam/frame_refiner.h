@@ -34,10 +34,20 @@ struct FrameRefinementOptions {
   // reprojection only, the pose then comes from the map's geometry alone.
   bool use_depth = true;
   // The refined pose replaces the tracked one only if at least this share of the stored matches
-  // are still inliers and the pose moved less than max_shift_m; otherwise the map around the frame
-  // changed too much (culling, a failed merge) to trust the new pose over the tracked one.
-  double min_inlier_ratio = 0.5;
+  // still exist, this share of those it used are inliers and the pose moved less than
+  // max_shift_m; otherwise the map around the frame changed too much (culling, a failed merge) to
+  // trust the new pose over the tracked one. 0.5 refused 9 frames of photo_desk whose tracked
+  // poses were worse (1.3 -> 1.0 mm sim3 with 0.3).
+  double min_inlier_ratio = 0.3;
   double max_shift_m = 0.2;
+  // Predicted depth: re-solve against the map points that at least this many keyframes observe by
+  // then, as long as min_mature_matches of them remain (else against all of them).
+  // A point only its creating keyframe sees is where that keyframe's network put it; a frame
+  // near that keyframe takes the network's depth error into its translation. Frames after the
+  // last keyframe of a run match mostly such points (photo_corridor: 7.8 -> 5.6 mm sim3). With
+  // sensor depth one keyframe's measurement is metric and every match is used. 0 = all.
+  int min_point_observations = 2;
+  int min_mature_matches = 30;
 
   void Check() const;
 };
@@ -54,7 +64,8 @@ struct StoredMatch {
 
 class FrameRefiner {
  public:
-  FrameRefiner(const FrameRefinementOptions& options, const PoseOptimizer* optimizer);
+  FrameRefiner(const FrameRefinementOptions& options, const PoseOptimizer* optimizer,
+               bool depth_is_sensor = false);
 
   // Keeps the matches of records[record_index], created when `keyframes_created` keyframes existed.
   // A frame that became a keyframe is re-solved only if that keyframe was culled by then: culling
@@ -80,7 +91,12 @@ class FrameRefiner {
   };
   bool Refine(const Pending& pending, TrajectoryRecord* record);
 
+  // The matches whose points still exist, as they are now; if enough are mature
+  // (min_point_observations), only those. `resolved` counts the matches whose points still exist.
+  std::vector<PoseObservation> Observations(const Pending& pending, std::size_t* resolved) const;
+
   FrameRefinementOptions options_;
+  bool depth_is_sensor_;
   const PoseOptimizer* optimizer_;
   std::deque<Pending> pending_;
   int refined_ = 0;

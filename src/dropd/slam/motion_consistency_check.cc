@@ -6,8 +6,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "dropd/core/errors.h"
 #include "dropd/slam/map_point.h"
+#include "dropd/slam/motion_region_growth.h"
 #include "dropd/slam/opencv_pose.h"
 
 namespace dropd::slam {
@@ -15,57 +15,9 @@ namespace {
 
 constexpr int kSampleSize = 3;      // P3P
 constexpr double kMinDepth = 1e-6;  // a hypothesis puts the point in front of the camera
-constexpr int kMaxCellPx = 1024;
 constexpr int kMinRefinePoints = 6;  // iterative PnP needs a few more than the minimal sample
 
 }  // namespace
-
-void MotionConsistencyOptions::Check() const {
-  const auto positive = [](double v) { return v > 0.0; };
-  if (ransac_iterations < 1)
-    throw ConfigError("slam.motion_check.ransac_iterations", "must be >= 1");
-  if (!positive(ransac_threshold_px)) {
-    throw ConfigError("slam.motion_check.ransac_threshold_px", "must be positive");
-  }
-  if (!(inconsistent_px >= ransac_threshold_px)) {
-    throw ConfigError("slam.motion_check.inconsistent_px", "must be >= ransac_threshold_px");
-  }
-  if (weight_cap < 1) throw ConfigError("slam.motion_check.weight_cap", "must be >= 1");
-  if (cell_px < 4 || cell_px > kMaxCellPx) {
-    throw ConfigError("slam.motion_check.cell_px", "must be in [4, 1024]");
-  }
-  if (min_cell_votes < 1) throw ConfigError("slam.motion_check.min_cell_votes", "must be >= 1");
-  if (!(cell_inconsistent_ratio > 0.0 && cell_inconsistent_ratio <= 1.0)) {
-    throw ConfigError("slam.motion_check.cell_inconsistent_ratio", "must be in (0, 1]");
-  }
-  if (min_static_support < kSampleSize) {
-    throw ConfigError("slam.motion_check.min_static_support", "must be >= 3");
-  }
-  if (!(max_flagged_fraction > 0.0 && max_flagged_fraction < 1.0)) {
-    throw ConfigError("slam.motion_check.max_flagged_fraction", "must be in (0, 1)");
-  }
-  if (cull_strikes < 1) throw ConfigError("slam.motion_check.cull_strikes", "must be >= 1");
-  if (age_weight_cap < 0) throw ConfigError("slam.motion_check.age_weight_cap", "must be >= 0");
-  if (min_verified_frames < 0) {
-    throw ConfigError("slam.motion_check.min_verified_frames", "must be >= 0");
-  }
-  if (!(cell_score_cap > 0.0))
-    throw ConfigError("slam.motion_check.cell_score_cap", "must be positive");
-  if (!(prior_margin >= 1.0)) throw ConfigError("slam.motion_check.prior_margin", "must be >= 1");
-  if (!(min_mode_ratio >= 1.0))
-    throw ConfigError("slam.motion_check.min_mode_ratio", "must be >= 1");
-  init.Check();
-}
-
-MotionInitThresholds MotionConsistencyOptions::InitThresholds() const {
-  MotionInitThresholds t;
-  t.ransac_iterations = ransac_iterations;
-  t.ransac_threshold_px = ransac_threshold_px;
-  t.inconsistent_px = inconsistent_px;
-  t.cell_px = cell_px;
-  t.seed = seed;
-  return t;
-}
 
 MotionConsistencyCheck::MotionConsistencyCheck(const MotionConsistencyOptions& options,
                                                const PinholeCamera& camera,
@@ -221,12 +173,16 @@ std::vector<std::uint8_t> MotionConsistencyCheck::DynamicCells(
   }
   // Grow into neighbouring cells and last frame's dynamic cells that no consistent match vouches
   // for: the mover's keypoints that found no map point.
-  std::vector<std::uint8_t> grown = seed;
+  // A cell stays dynamic for `region_memory_frames` frames without fresh evidence: a static cell
+  // whose keypoints were flagged gets no map points, so no verified match could ever release it.
+  const auto memory = static_cast<std::uint8_t>(options_.region_memory_frames + 1);
+  std::vector<std::uint8_t> grown(n, 0);
+  for (std::size_t c = 0; c < n; ++c) grown[c] = seed[c] ? memory : 0;
   for (int y = 0; y < rows_; ++y) {
     for (int x = 0; x < cols_; ++x) {
       const int c = y * cols_ + x;
       if (grown[c] || consistent[c] > 0) continue;
-      bool near = previous_dynamic_[c] != 0;
+      bool near = false;
       for (int dy = -1; dy <= 1 && !near; ++dy) {
         for (int dx = -1; dx <= 1 && !near; ++dx) {
           const int nx = x + dx, ny = y + dy;
@@ -234,7 +190,7 @@ std::vector<std::uint8_t> MotionConsistencyCheck::DynamicCells(
           near = seed[ny * cols_ + nx] != 0;
         }
       }
-      grown[c] = near;
+      grown[c] = near ? memory : std::max(previous_dynamic_[c], std::uint8_t{1}) - 1;
     }
   }
   return grown;
@@ -252,14 +208,27 @@ int MotionConsistencyCheck::UpdateStrikes(const std::vector<Match>& matches,
       if (it != strikes_.end() && --it->second <= 0) strikes_.erase(it);
       continue;
     }
+    // A point that moved has to earn its vote again: a mover that stood still is verified too.
+    verified_.erase(mp->id());
     if (++strikes_[mp] < options_.cull_strikes) continue;
     strikes_.erase(mp);
-    verified_.erase(mp->id());
     mp->SetBad();
     map->EraseMapPoint(mp);
     ++culled;
   }
   return culled;
+}
+
+void MotionConsistencyCheck::Seed(const std::vector<const MapPoint*>& verified,
+                                  const Frame& frame) {
+  for (const MapPoint* mp : verified) verified_[mp->id()] = options_.min_verified_frames;
+  std::fill(previous_dynamic_.begin(), previous_dynamic_.end(), 0);
+  for (std::size_t i = 0; i < frame.dynamic.size() && i < frame.size(); ++i) {
+    if (frame.dynamic[i]) {
+      previous_dynamic_[CellOf(frame.features->keypoints[i])] =
+          static_cast<std::uint8_t>(options_.region_memory_frames + 1);
+    }
+  }
 }
 
 MotionCheckResult MotionConsistencyCheck::Apply(Frame* frame, Map* map) {
@@ -302,6 +271,23 @@ bool MotionConsistencyCheck::Prefilter(Frame* frame) const {
   return true;
 }
 
+std::vector<bool> MotionConsistencyCheck::FlagKeypoints(const Frame& frame,
+                                                       const std::vector<std::uint8_t>& cells,
+                                                       const std::vector<int>& vouched) const {
+  std::vector<bool> flag(frame.size(), false);
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    flag[i] = cells[CellOf(frame.features->keypoints[i])] != 0;
+  }
+  RegionGrowthParams growth;
+  growth.depth_ratio = options_.region_depth_ratio;
+  growth.radius_px = options_.cell_px;
+  growth.cell_px = options_.cell_px;
+  growth.cols = cols_;
+  growth.vouched = &vouched;
+  GrowRegionByDepth(frame, growth, &flag);
+  return flag;
+}
+
 MotionCheckResult MotionConsistencyCheck::Evaluate(Frame* frame, Map* map) {
   MotionCheckResult result;
   if (frame->dynamic.size() != frame->size()) frame->dynamic.assign(frame->size(), false);
@@ -323,17 +309,18 @@ MotionCheckResult MotionConsistencyCheck::Evaluate(Frame* frame, Map* map) {
       ++inconsistent[cell];
       ++result.inconsistent;
     } else {
-      ++consistent[cell];
+      // Only a voter vouches for its cell: a point a keyframe just made of a mover's keypoints
+      // is within the threshold of where it was made one frame ago.
+      consistent[cell] += matches[k].weight > 0.0;
       support += r <= options_.ransac_threshold_px;
     }
   }
   if (support < options_.min_static_support) return result;
   if (!Unambiguous(*frame, matches, bad, *result.T_cam_world)) return result;
   const std::vector<std::uint8_t> cells = DynamicCells(consistent, inconsistent);
-  std::vector<bool> flag(frame->size(), false);
+  const std::vector<bool> flag = FlagKeypoints(*frame, cells, consistent);
   int flagged_matches = 0;
   for (std::size_t i = 0; i < frame->size(); ++i) {
-    flag[i] = cells[CellOf(frame->features->keypoints[i])] != 0;
     flagged_matches += flag[i] && frame->map_points[i] != nullptr;
   }
   if (flagged_matches > options_.max_flagged_fraction * result.evaluated) return result;

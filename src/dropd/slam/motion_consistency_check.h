@@ -30,9 +30,14 @@
 // too; a first map made at once would hold the mover, and the check would confirm it as the static
 // scene. So the first map waits for the dominant motion over several frames
 // (dominant_motion_initializer.h, `init`), and only map points verified as consistent in
-// `min_verified_frames` checked frames vote on the robust pose. Still off by default: on
-// unlisted_movers it loses the carts later in the sequence, and fr1/xyz gets worse
-// (docs/results.md).
+// `min_verified_frames` checked frames vote on the robust pose (the first map's points start
+// verified; a point found inconsistent starts again). The movers' region the first map left out
+// carries into the check (Seed); only voters vouch for a cell, so a mover's fresh points (made one
+// frame ago, within the threshold of where they were made) cannot keep its cells out of the
+// region; the region grows over unmatched keypoints at the depth of flagged neighbours
+// (motion_region_growth.h) and a cell without fresh evidence is released after
+// `region_memory_frames`. Flagged keypoints ask for no keyframe. Off by default
+// (docs/results.md, 2026-12-18 stop 14).
 
 #include <cstdint>
 #include <optional>
@@ -70,6 +75,13 @@ struct MotionConsistencyOptions {
   double prior_margin = 1.3;
   double max_flagged_fraction = 0.6;  // never flag more than this share of the matches
   int cull_strikes = 2;               // inconsistent observations that cull a map point
+  // The flagged region grows over unmatched keypoints within a cell's size of a flagged one at a
+  // depth within this ratio of its depth, where no verified match vouches for the cell (a mover
+  // is a connected surface; motion_region_growth.h). 0 = no growth.
+  double region_depth_ratio = 0.1;
+  // A dynamic cell without fresh inconsistent matches (in it or next to it) stays dynamic for this
+  // many more frames while no verified match vouches for it, then is released.
+  int region_memory_frames = 2;
   // A map point votes on the robust pose only once it was consistent in this many checked frames
   // (while at least min_static_support such points are matched; 0: every point votes): points a
   // keyframe just made of a mover's unflagged keypoints cannot outvote the verified static map.
@@ -112,6 +124,12 @@ class MotionConsistencyCheck {
   // local-map search start from the static scene's motion, not a mover's. Returns whether it did.
   bool Prefilter(Frame* frame) const;
 
+  // Starts the check from a first map made on the dominant motion (dominant_motion_initializer.h):
+  // its points were consistent over the initializer's baseline, so they vote at once, and the
+  // movers' region found there (`frame.dynamic`, the deciding frame) carries over to the next
+  // frame as last frame's dynamic cells.
+  void Seed(const std::vector<const MapPoint*>& verified, const Frame& frame);
+
   const MotionConsistencyOptions& options() const { return options_; }
 
  private:
@@ -141,6 +159,9 @@ class MotionConsistencyCheck {
   std::vector<std::uint8_t> DynamicCells(const std::vector<int>& consistent,
                                          const std::vector<int>& inconsistent) const;
   int CellOf(const Vec2d& pixel) const;
+  // Keypoints in dynamic cells, grown by depth continuity where no verified match vouches.
+  std::vector<bool> FlagKeypoints(const Frame& frame, const std::vector<std::uint8_t>& cells,
+                                  const std::vector<int>& vouched) const;
   // Strikes for the `bad` matches, a consistent frame more for the `verifies` ones (within the
   // consensus threshold); culls points out of strikes.
   int UpdateStrikes(const std::vector<Match>& matches, const std::vector<bool>& bad,

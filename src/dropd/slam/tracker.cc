@@ -35,6 +35,8 @@ void TrackerOptions::Check() const {
   if (!(keyframe_tracked_ratio_predicted > 0.0 && keyframe_tracked_ratio_predicted <= 1.0)) {
     throw ConfigError("slam.tracking.keyframe_tracked_ratio_predicted", "must be in (0, 1]");
   }
+  if (!(keyframe_baseline_ratio_predicted >= 0.0))
+    throw ConfigError("slam.tracking.keyframe_baseline_ratio_predicted", "must be >= 0");
   if (!(close_depth > 0.0)) throw ConfigError("slam.tracking.close_depth", "must be positive");
   if (new_points_min < 0) throw ConfigError("slam.tracking.new_points_min", "must be >= 0");
   pose.Check();
@@ -60,7 +62,7 @@ Tracker::Tracker(const TrackerOptions& options, Map* map, const PinholeCamera& c
       depth_scale_(options.depth_scale),
       reliability_(options.depth_reliability, camera.width(), camera.height(),
                    depth_noise.options().predicted_relative),
-      frame_refiner_(options.frame_refinement, &pose_optimizer_) {
+      frame_refiner_(options.frame_refinement, &pose_optimizer_, depth_is_sensor) {
   if (options_.motion_check.enabled) motion_check_.emplace(options_.motion_check, camera, pyramid);
   if (options_.motion_check.enabled && options_.motion_check.init.frames > 0) {
     motion_init_.emplace(options_.motion_check.init, options_.motion_check.InitThresholds(), camera,
@@ -178,20 +180,12 @@ bool Tracker::Initialize(Frame& frame) {
   KeyFrame* kf = map_->CreateKeyFrame(frame.id, frame.timestamp, frame.features, frame.depths,
                                       frame.T_cam_world, component_);
   kf->SetDepthSigmas(frame.depth_sigmas);
-  for (std::size_t i = 0; i < frame.size(); ++i) {
-    if (frame.depths[i] <= 0.0) continue;
-    const Vec3d p_world = frame.PointInCamera(static_cast<int>(i), camera_);
-    MapPoint* mp = map_->CreateMapPoint(p_world, kf, frame.features->colors[i]);
-    mp->AddObservation(kf, static_cast<int>(i));
-    kf->AddMapPoint(static_cast<int>(i), mp);
-    mp->ComputeDistinctiveDescriptor();
-    mp->UpdateNormalAndDepth(pyramid_);
-    frame.map_points[i] = mp;
+  // A later map starts at the last known pose, so its points go to world coordinates through it.
+  const Rigid3d T_world_cam = frame.T_cam_world.Inverse();
+  for (int i = 0; i < static_cast<int>(frame.size()); ++i) {
+    if (frame.depths[i] > 0.0) AddPointFromDepth(frame, kf, i, i, T_world_cam);
   }
-  reference_keyframe_ = kf;
-  last_keyframe_ = kf;
-  last_keyframe_frame_ = frame.id;
-  frame.reference_keyframe = kf;
+  AdoptKeyFrame(frame, kf);
   local_keyframes_ = {kf};
   spdlog::info("map {} initialised at frame {} with {} points", component_, frame.id,
                map_->NumMapPoints());
@@ -345,97 +339,6 @@ int Tracker::MatchLocalPoints(Frame& frame) {
     candidates.push_back(*c);
   }
   return projection_matcher_.MatchCandidates(frame, candidates, options_.local_map_radius_factor);
-}
-
-bool Tracker::NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle) const {
-  const std::size_t since_last = frame.id - last_keyframe_frame_;
-  const int min_obs = map_->NumKeyFrames() <= 2 ? 2 : 3;
-  const int ref_tracked = reference_keyframe_ ? reference_keyframe_->NumTrackedMapPoints(min_obs) : 0;
-  int close_tracked = 0;
-  int close_untracked = 0;
-  for (std::size_t i = 0; i < frame.size(); ++i) {
-    const double d = frame.depths[i];
-    if (d <= 0.0 || d > options_.close_depth) continue;
-    if (frame.map_points[i] != nullptr) {
-      ++close_tracked;
-    } else {
-      ++close_untracked;
-    }
-  }
-  const bool need_close = close_tracked < options_.close_tracked_min &&
-                          close_untracked > options_.close_untracked_min;
-  const bool timeout = since_last >= static_cast<std::size_t>(options_.max_frames_between_keyframes);
-  const bool idle_ok = since_last >= static_cast<std::size_t>(options_.min_frames_between_keyframes) && mapper_idle;
-  const bool weak = inliers < 0.25 * ref_tracked || need_close;
-  const double tracked_ratio = depth_is_sensor_ ? options_.keyframe_tracked_ratio
-                                                : options_.keyframe_tracked_ratio_predicted;
-  const bool informative = (inliers < tracked_ratio * ref_tracked || need_close) &&
-                           inliers > options_.keyframe_min_inliers;
-  return (timeout || idle_ok || weak) && informative;
-}
-
-std::shared_ptr<const FeatureSet> Tracker::KeyFrameFeatures(const Frame& frame,
-                                                             std::vector<int>* index) const {
-  index->assign(frame.size(), -1);
-  std::vector<int> keep;
-  for (std::size_t i = 0; i < frame.size(); ++i) {
-    if (frame.dynamic.empty() || !frame.dynamic[i]) {
-      (*index)[i] = static_cast<int>(keep.size());
-      keep.push_back(static_cast<int>(i));
-    }
-  }
-  if (keep.size() == frame.size()) return frame.features;
-  return frame.features->Subset(keep, camera_.width(), camera_.height());
-}
-
-KeyFrame* Tracker::CreateKeyFrame(Frame& frame) {
-  const int component = reference_keyframe_ ? reference_keyframe_->component() : component_;
-  // Flagged keypoints never enter the map: the keyframe does not hold them at all, so neither
-  // triangulation nor fusion can make points of them later.
-  std::vector<int> kf_index;
-  std::shared_ptr<const FeatureSet> features = KeyFrameFeatures(frame, &kf_index);
-  std::vector<double> depths, sigmas;
-  for (std::size_t i = 0; i < frame.size(); ++i) {
-    if (kf_index[i] < 0) continue;
-    depths.push_back(frame.depths[i]);
-    if (!frame.depth_sigmas.empty()) sigmas.push_back(frame.depth_sigmas[i]);
-  }
-  KeyFrame* kf = map_->CreateKeyFrame(frame.id, frame.timestamp, features, depths,
-                                      frame.T_cam_world, component);
-  kf->SetDepthSigmas(sigmas);
-  for (std::size_t i = 0; i < frame.size(); ++i) {
-    if (frame.map_points[i] != nullptr && kf_index[i] >= 0) {
-      kf->AddMapPoint(kf_index[i], frame.map_points[i]);
-    }
-  }
-  // New points from depth: all close ones, and at least the N nearest.
-  std::vector<std::pair<double, int>> by_depth;
-  for (std::size_t i = 0; i < frame.size(); ++i) {
-    if (frame.depths[i] > 0.0 && kf_index[i] >= 0) {
-      by_depth.emplace_back(frame.depths[i], static_cast<int>(i));
-    }
-  }
-  std::sort(by_depth.begin(), by_depth.end());
-  const Rigid3d T_world_cam = frame.T_cam_world.Inverse();
-  int considered = 0;
-  for (const auto& [depth, i] : by_depth) {
-    if (depth > options_.close_depth && considered >= options_.new_points_min) break;
-    if (options_.new_points_max_depth > 0.0 && depth > options_.new_points_max_depth) break;
-    ++considered;
-    if (frame.map_points[i] != nullptr) continue;
-    MapPoint* mp = map_->CreateMapPoint(T_world_cam * frame.PointInCamera(i, camera_), kf,
-                                        frame.features->colors[i]);
-    mp->AddObservation(kf, kf_index[i]);
-    kf->AddMapPoint(kf_index[i], mp);
-    mp->ComputeDistinctiveDescriptor();
-    mp->UpdateNormalAndDepth(pyramid_);
-    frame.map_points[i] = mp;
-  }
-  reference_keyframe_ = kf;
-  last_keyframe_ = kf;
-  last_keyframe_frame_ = frame.id;
-  frame.reference_keyframe = kf;
-  return kf;
 }
 
 void Tracker::ResyncWithMap() {

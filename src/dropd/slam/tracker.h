@@ -86,7 +86,15 @@ class Tracker {
   // Pixel variance that a map point's own depth uncertainty adds to a match in `frame`.
   double PointPixelVariance(const MapPoint& mp, const Frame& frame) const;
   bool NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle) const;
+  // Predicted depth: the camera moved far enough from the last keyframe for the views to
+  // triangulate (keyframe_baseline_ratio_predicted).
+  bool WideBaseline(const Frame& frame) const;
   KeyFrame* CreateKeyFrame(Frame& frame);
+  // A map point at keypoint i's depth, observed by `kf` as its keypoint `kf_index`.
+  void AddPointFromDepth(Frame& frame, KeyFrame* kf, int i, int kf_index,
+                         const Rigid3d& T_world_cam);
+  // `kf` becomes the reference and last keyframe of `frame` and of the tracker.
+  void AdoptKeyFrame(Frame& frame, KeyFrame* kf);
   // The keyframe's features: the frame's, less the keypoints the motion check flagged; `index`
   // maps frame keypoints to keyframe keypoints (-1 = dropped).
   std::shared_ptr<const FeatureSet> KeyFrameFeatures(const Frame& frame,

@@ -33,10 +33,20 @@ bool Tracker::InitializeOnDominantMotion(Frame& frame, TrackingResult* result) {
     }
   }
   if (!Initialize(anchor)) return false;
+  // The first map's points were consistent over the baseline; the movers' region found in the
+  // deciding frame stays out of the keyframe it may become and carries over to the next frame.
+  const std::size_t last = decision->frames.size() - 1;
+  std::vector<const MapPoint*> verified;
+  for (const MapPoint* mp : anchor.map_points) {
+    if (mp != nullptr) verified.push_back(mp);
+  }
+  if (decision->frames[last].dynamic.size() == frame.size()) {
+    frame.dynamic = decision->frames[last].dynamic;
+  }
+  motion_check_->Seed(verified, frame);
   spdlog::info("frame {}: first map at frame {} on the dominant motion of {} frames, {} keypoints "
                "left out as moving",
                frame.id, anchor.id, decision->frames.size() - 1, decision->left_out);
-  const std::size_t last = decision->frames.size() - 1;
   std::optional<Rigid3d> previous;
   for (std::size_t f = 0; f < last; ++f) {
     Frame& waiting = decision->frames[f];

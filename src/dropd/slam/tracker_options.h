@@ -37,6 +37,13 @@ struct TrackerOptions {
   // worse (2.5 -> 3.7) and loop_room's back end 10x slower (docs/results.md), so the default
   // stays the RGB-D value until that is understood.
   double keyframe_tracked_ratio_predicted = 0.75;
+  // Predicted depth: a frame is also informative once its camera centre is this far (as a share
+  // of the last keyframe's median scene depth) from the last keyframe's. Parallax is what lets
+  // the views correct the network's depth, and a camera gliding along a wall keeps tracking most
+  // of its reference keyframe's points long after the views could have triangulated them; a camera
+  // hovering in place (where more keyframes only add correlated network priors) is unaffected.
+  // 0 = off (as with sensor depth, which needs no parallax).
+  double keyframe_baseline_ratio_predicted = 0.05;
   double close_depth = 3.0;               // m; "close" points are well constrained by depth
   int close_tracked_min = 100;            // insert if fewer close points tracked ...
   int close_untracked_min = 70;           // ... and this many close points could be added

@@ -28,6 +28,7 @@ void ReadDepth(const YamlReader& y, RunConfig* c) {
   y.Read("depth.models_root", &d.models_root);
   y.Read("depth.backend.device", &d.device);
   y.Read("depth.backend.num_threads", &d.num_threads);
+  y.Read("depth.backend.simplify_graph", &d.simplify_graph);
   y.Read("depth.scaling", &d.scaling.strategy);
   y.Read("depth.global_scale", &d.scaling.global_scale);
   y.Read("depth.min_oracle_pixels", &d.scaling.min_oracle_pixels);
@@ -66,6 +67,7 @@ void ReadKeypoints(const YamlReader& y, RunConfig* c) {
   y.Read("keypoints.keynet.nms_size", &k.keynet.nms_size);
   y.Read("keypoints.keynet.border_px", &k.keynet.border_px);
   y.Read("keypoints.keynet.score_threshold", &k.keynet.score_threshold);
+  y.Read("keypoints.keynet.winograd", &k.keynet.winograd);
   y.Read("keypoints.orb.num_levels", &k.orb.num_levels);
   y.Read("keypoints.orb.scale_factor", &k.orb.scale_factor);
   y.Read("keypoints.orb.fast_threshold", &k.orb.fast_threshold);
@@ -82,6 +84,7 @@ void ReadSegmentation(const YamlReader& y, RunConfig* c) {
   y.Read("segmentation.models_root", &s.models_root);
   y.Read("segmentation.backend.device", &s.device);
   y.Read("segmentation.backend.num_threads", &s.num_threads);
+  y.Read("segmentation.backend.simplify_graph", &s.simplify_graph);
   y.Read("segmentation.input_width", &s.yolo.input_width);
   y.Read("segmentation.input_height", &s.yolo.input_height);
   y.Read("segmentation.score_threshold", &s.yolo.score_threshold);

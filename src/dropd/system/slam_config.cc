@@ -26,6 +26,7 @@ void ReadTracking(const YamlReader& y, slam::TrackerOptions* t) {
   y.Read(p + "min_frames_between_keyframes", &t->min_frames_between_keyframes);
   y.Read(p + "keyframe_tracked_ratio", &t->keyframe_tracked_ratio);
   y.Read(p + "keyframe_tracked_ratio_predicted", &t->keyframe_tracked_ratio_predicted);
+  y.Read(p + "keyframe_baseline_ratio_predicted", &t->keyframe_baseline_ratio_predicted);
   y.Read(p + "close_depth", &t->close_depth);
   y.Read(p + "close_tracked_min", &t->close_tracked_min);
   y.Read(p + "close_untracked_min", &t->close_untracked_min);
@@ -138,6 +139,8 @@ void ReadMotionCheck(const YamlReader& y, slam::MotionConsistencyOptions* m) {
   y.Read(p + "min_static_support", &m->min_static_support);
   y.Read(p + "max_flagged_fraction", &m->max_flagged_fraction);
   y.Read(p + "cull_strikes", &m->cull_strikes);
+  y.Read(p + "region_depth_ratio", &m->region_depth_ratio);
+  y.Read(p + "region_memory_frames", &m->region_memory_frames);
   y.Read(p + "min_verified_frames", &m->min_verified_frames);
   y.Read(p + "age_weight_cap", &m->age_weight_cap);
   y.Read(p + "min_mode_ratio", &m->min_mode_ratio);
@@ -158,6 +161,8 @@ void ReadFrameRefinement(const YamlReader& y, slam::FrameRefinementOptions* f) {
   y.Read(p + "use_depth", &f->use_depth);
   y.Read(p + "min_inlier_ratio", &f->min_inlier_ratio);
   y.Read(p + "max_shift_m", &f->max_shift_m);
+  y.Read(p + "min_point_observations", &f->min_point_observations);
+  y.Read(p + "min_mature_matches", &f->min_mature_matches);
 }
 
 void ReadScaleAnchor(const YamlReader& y, slam::ScaleAnchorOptions* a) {
