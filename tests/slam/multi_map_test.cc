@@ -33,14 +33,27 @@ frontend::FeatureFrame Scramble(frontend::FeatureFrame frame, std::mt19937& rng)
   return frame;
 }
 
-TEST(MultiMapTest, LossStartsANewMapThatLoopClosingMergesOnRevisit) {
-  SyntheticWorldOptions world_options;
-  world_options.depth_noise_rel = 0.005;
-  SyntheticWorld world(world_options);
-  const io::Trajectory truth = SyntheticWorld::MakeOutAndBack(kFrames, 30.0, 1.5, 0.3);
-  SystemOptions options;
-  options.tracking.new_map_after_lost_frames = 30;
-  SlamSystem system(options, world.camera(), true, testing::SyntheticVocabulary());
+// An out-and-back walk through the synthetic world, with sensor depth, whose frames
+// kLossStart .. kLossStart + kLossFrames - 1 are scrambled.
+class MultiMapTest : public ::testing::Test {
+ protected:
+  MultiMapTest() : world_(WorldOptions()) { options_.tracking.new_map_after_lost_frames = 30; }
+
+  static SyntheticWorldOptions WorldOptions() {
+    SyntheticWorldOptions world_options;
+    world_options.depth_noise_rel = 0.005;
+    return world_options;
+  }
+
+  SyntheticWorld world_;
+  const io::Trajectory truth_ = SyntheticWorld::MakeOutAndBack(kFrames, 30.0, 1.5, 0.3);
+  SystemOptions options_;
+};
+
+TEST_F(MultiMapTest, LossStartsANewMapThatLoopClosingMergesOnRevisit) {
+  SyntheticWorld& world = world_;
+  const io::Trajectory& truth = truth_;
+  SlamSystem system(options_, world.camera(), true, testing::SyntheticVocabulary());
   std::mt19937 rng(3);
   int lost = 0;
   int components_seen = 1;
@@ -85,13 +98,10 @@ TEST(MultiMapTest, LossStartsANewMapThatLoopClosingMergesOnRevisit) {
 // A map started after a loss sits at the last known pose; its first keyframe must see its own
 // points where it detected them (they were once placed in camera coordinates as if the new map
 // started at the origin).
-TEST(MultiMapTest, ANewMapsFirstKeyFrameSeesItsPointsWhereItDetectedThem) {
-  SyntheticWorldOptions world_options;
-  world_options.depth_noise_rel = 0.005;
-  SyntheticWorld world(world_options);
-  const io::Trajectory truth = SyntheticWorld::MakeOutAndBack(kFrames, 30.0, 1.5, 0.3);
-  SystemOptions options;
-  options.tracking.new_map_after_lost_frames = 30;
+TEST_F(MultiMapTest, ANewMapsFirstKeyFrameSeesItsPointsWhereItDetectedThem) {
+  SyntheticWorld& world = world_;
+  const io::Trajectory& truth = truth_;
+  SystemOptions options = options_;
   options.loop.enabled = false;
   // Bundle adjustment would pull misplaced points back onto their rays (with sensor depth even to
   // the right place) before anyone looks; the tracker must place them right by itself.
