@@ -188,8 +188,10 @@ TEST(StructuredDepthTest, WideBaselineKeyFramesLetTheViewsCorrectTheNetwork) {
       1000 * wide.keyframe_ate_sim3, 1000 * tracked_only.keyframe_ate_sim3);
   EXPECT_EQ(wide.lost, 0);
   EXPECT_GT(wide.keyframes, tracked_only.keyframes);
-  EXPECT_LT(wide.ate_sim3, 0.002 * wide.path);
+  const double bound = 0.002 * wide.path;
+  EXPECT_LT(wide.ate_sim3, bound);
   EXPECT_LT(wide.ate_sim3, 0.25 * tracked_only.ate_sim3);
+  EXPECT_GT(wide.frozen_ate_sim3, 5.0 * bound) << "a frozen camera must fail the bound";
 }
 
 // slam.scale_anchor: with map-consistent depth scale the first keyframe fixes the map's scale;

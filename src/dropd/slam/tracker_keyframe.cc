@@ -47,8 +47,7 @@ bool Tracker::WideBaseline(const Frame& frame) const {
     return false;
   const double median_depth = last_keyframe_->SceneMedianDepth();
   if (!(median_depth > 0.0)) return false;
-  const Vec3d center = frame.T_cam_world.Inverse().translation();
-  return (center - last_keyframe_->camera_center()).norm() > ratio * median_depth;
+  return (frame.camera_center() - last_keyframe_->camera_center()).norm() > ratio * median_depth;
 }
 
 std::shared_ptr<const FeatureSet> Tracker::KeyFrameFeatures(const Frame& frame,
