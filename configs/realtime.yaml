@@ -35,6 +35,12 @@ keypoints:
     # 640x480 frame) and the same coverage at a budget of 1000; loses the two coarsest octaves
     # (scale range 1.44 instead of 2.07), i.e. some robustness to fast zoom.
     num_levels: 3
+    # Not on (yet): `score_scale: 1.44` (Key.Net's score maps from the image downscaled by 1.44,
+    # each keypoint still a full-resolution one) cuts CPU per frame by a quarter (fr1/xyz ~180 ->
+    # ~135 ms, walking_people ~175 -> ~130 ms) with the same keypoint repeatability. Its accuracy
+    # depends on the back end's metric scale, which moved between two builds of the same day: fr1/xyz
+    # ATE se3 27 -> 35-37 mm with one, 36.5 -> 38.5 mm with the other (sim3 unchanged, ~4.8 mm);
+    # walking_people sim3 2.2 -> 2.2 and 1.9 -> 2.1-2.4 mm (docs/benchmarks.md "2026-12-18, stop 15").
 frontend:
   num_threads: 3             # one worker per module (the default; faster than 2 on two cores)
   # YOLO-seg on every third frame only (~225 ms of ~500 ms CPU per frame at 640x640); the two

@@ -23,6 +23,7 @@ dropd_add_test_suite(dropd_app_tests
     run_signal_test.cc
     slurm_batch_test.cc
     speed_benchmark_test.cc
+    static_instances_run_test.cc
     structured_depth_run_test.cc
     suite_benchmark_test.cc
     timing_series_test.cc

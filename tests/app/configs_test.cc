@@ -102,6 +102,38 @@ slam:
   }
 }
 
+TEST(ConfigsTest, StaticInstanceKeysReachTheGateAndBadValuesNameTheKey) {
+  const RunConfig defaults = LoadRunConfig("");
+  EXPECT_TRUE(defaults.slam.static_instances.enabled);  // measured default (docs/results.md)
+  const auto path = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "s.yaml", R"(
+slam:
+  static_instances: {enabled: false, match_radius_px: 25.0, max_hamming: 40, window_frames: 7,
+                     min_track_frames: 4, consistent_px: 2.5, depth_ratio: 0.1, min_votes: 12,
+                     min_static_share: 0.9, min_static_frames: 8, release_margin: true}
+)");
+  const slam::StaticInstanceOptions s = LoadRunConfig(path.string()).slam.static_instances;
+  EXPECT_FALSE(s.enabled);
+  EXPECT_DOUBLE_EQ(s.match_radius_px, 25.0);
+  EXPECT_EQ(s.max_hamming, 40);
+  EXPECT_EQ(s.window_frames, 7);
+  EXPECT_EQ(s.min_track_frames, 4);
+  EXPECT_DOUBLE_EQ(s.consistent_px, 2.5);
+  EXPECT_DOUBLE_EQ(s.depth_ratio, 0.1);
+  EXPECT_EQ(s.min_votes, 12);
+  EXPECT_DOUBLE_EQ(s.min_static_share, 0.9);
+  EXPECT_EQ(s.min_static_frames, 8);
+  EXPECT_TRUE(s.release_margin);
+  const auto bad = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "bad_s.yaml",
+                                             "slam: {static_instances: {depth_ratio: 1.5}}\n");
+  try {
+    LoadRunConfig(bad.string());
+    FAIL() << "accepted depth_ratio 1.5";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("slam.static_instances.depth_ratio"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ConfigsTest, BadPerceptionValuesNameTheKey) {
   const auto dir = dropd::testing::ScratchDir();
   const auto mean =

@@ -35,6 +35,8 @@ app::FrameLog SampleFrame() {
   f.depth_sigma_factor = 0.5;
   f.dropped_geometry = 3;
   f.culled_dynamic_points = 2;
+  f.kept_static_instance = 17;
+  f.culled_instance_points = 5;
   f.timings_ms = {{"depth", 61.23456}, {"keypoints", 9.8764}, {"tracking", 12.0}};
   return f;
 }
@@ -45,10 +47,11 @@ TEST(FramesCsvWriterTest, RowAndHeaderAreTheFormatOfBefore) {
   EXPECT_EQ(app::FramesCsvWriter::Header(keys),
             "index,timestamp,state,method,keypoints,removed_dynamic,without_depth,matches,"
             "inliers,keyframe,depth_scale,depth_sigma_factor,dropped_geometry,"
-            "culled_dynamic_points,depth_ms,keypoints_ms,segmentation_ms,tracking_ms\n");
+            "culled_dynamic_points,kept_static_instance,culled_instance_points,depth_ms,"
+            "keypoints_ms,segmentation_ms,tracking_ms\n");
   // A module the frame did not run is 0.000, as before.
   EXPECT_EQ(app::FramesCsvWriter::Row(f, keys),
-            "7,1305031102.175304,ok,motion_model,812,31,4,420,388,1,1.023457,0.500000,3,2,"
+            "7,1305031102.175304,ok,motion_model,812,31,4,420,388,1,1.023457,0.500000,3,2,17,5,"
             "61.235,9.876,0.000,12.000\n");
 }
 

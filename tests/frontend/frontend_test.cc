@@ -104,6 +104,7 @@ struct Setup {
   int segmentation_every = 1;
   int carried_mask_growth_px = 4;
   int* segmenter_calls = nullptr;
+  bool hold_masked = false;
 };
 
 const cv::Rect kPerson(200, 150, 100, 120);
@@ -114,6 +115,7 @@ std::unique_ptr<Frontend> MakeFrontend(const Setup& s) {
   options.feature_budget = 2000;
   options.segmentation_every = s.segmentation_every;
   options.carried_mask_growth_px = s.carried_mask_growth_px;
+  options.hold_masked_keypoints = s.hold_masked;
   std::unique_ptr<perception::KeypointDetector> detector;
   if (s.orb) {
     detector = std::make_unique<perception::OrbDetector>(perception::OrbDetector::Options{});
@@ -156,6 +158,37 @@ TEST(FrontendTest, KeypointsInsideTheDilatedMaskAreRemoved) {
   ASSERT_FALSE(out.dynamic_mask.empty());
   EXPECT_EQ(out.dynamic_mask.at<uchar>(10, 10), 0);  // the chair is static
   EXPECT_EQ(out.dynamic_mask.at<uchar>(kPerson.y - 14, kPerson.x + 10), 255);  // dilated edge
+}
+
+TEST(FrontendTest, MaskedKeypointsAreHeldWithTheirInstanceOnlyWhenAsked) {
+  // Off (the default): the class masks drop keypoints and nothing is held.
+  const io::InputFrame frame = TexturedFrame({640, 480});
+  const FeatureFrame dropped = MakeFrontend({})->Process(frame);
+  EXPECT_TRUE(dropped.held.empty());
+  struct Setup hold;
+  hold.hold_masked = true;
+  const FeatureFrame out = MakeFrontend(hold)->Process(frame);
+  ASSERT_TRUE(out.ok()) << out.error;
+  // The frame's own keypoints are what they were without holding; every dropped one is held.
+  EXPECT_EQ(out.size(), dropped.size());
+  EXPECT_EQ(out.num_removed_dynamic, dropped.num_removed_dynamic);
+  ASSERT_EQ(static_cast<int>(out.held.size()), out.num_removed_dynamic);
+  EXPECT_EQ(out.held.descriptors.rows, out.num_removed_dynamic);
+  EXPECT_EQ(out.held.instance_classes, std::vector<int>{0});  // the person, not the chair
+  const PinholeCamera camera = Fr1Camera();
+  int on_body = 0;
+  for (std::size_t j = 0; j < out.held.size(); ++j) {
+    const cv::Point2f p = out.held.keypoints[j].pt;
+    EXPECT_EQ(out.held.instance[j], 0);
+    // On the instance exactly when inside the undilated rectangle, else on the 15 px margin.
+    EXPECT_EQ(out.held.on_instance[j], kPerson.contains(cv::Point(cvRound(p.x), cvRound(p.y))))
+        << p;
+    on_body += out.held.on_instance[j];
+    EXPECT_NEAR(out.held.depths[j], 1.0 + 0.002 * p.x + 0.001 * p.y, 1e-4);
+    EXPECT_LT((out.held.undistorted[j] - camera.UndistortPixel(Vec2d(p.x, p.y))).norm(), 1e-9);
+  }
+  EXPECT_GT(on_body, 50);
+  EXPECT_LT(on_body, static_cast<int>(out.held.size()));
 }
 
 TEST(FrontendTest, DepthLookupAndBackprojectionGiveKnownPoints) {

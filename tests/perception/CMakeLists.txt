@@ -6,6 +6,7 @@ dropd_add_test_suite(dropd_perception_tests
     depth_range_test.cc
     dynamic_mask_filter_test.cc
     inference_backend_test.cc
+    keynet_coarse_score_test.cc
     keynet_model_test.cc
     keynet_pickle_reader_test.cc
     keypoint_detector_test.cc

@@ -101,42 +101,66 @@ TEST(KeyNetModelTest, SimdPathsAndThreadsAgreeWithScalar) {
   EXPECT_EQ(MaxAbsDiff(one.ScoreMap(image), two.ScoreMap(image)), 0.0);
 }
 
-TEST(KeyNetModelTest, ConvolutionMatchesDirectSum) {
-  // One 10 -> 8 layer with known random weights against a double-precision direct sum.
-  KeyNetConvLayer layer;
-  layer.in_channels = 10;
-  layer.out_channels = 8;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  for (int i = 0; i < 10 * 8 * 25; ++i) layer.weights.push_back(u(rng));
-  for (int i = 0; i < 8; ++i) layer.bias.push_back(u(rng));
-  KeyNetTensor in(10, 19, 37);
-  for (int c = 0; c < 10; ++c) {
-    cv::Mat plane = in.Plane(c);
-    cv::RNG(c).fill(plane, cv::RNG::UNIFORM, -1.0, 1.0);
+// One 10 -> 8 layer with seeded random weights and a random input tensor, and the layer's output
+// as a double-precision direct sum: the reference for both convolution paths.
+class KeyNetConvTest : public ::testing::Test {
+ protected:
+  static constexpr int kInChannels = 10;
+  static constexpr int kOutChannels = 8;
+  static constexpr int kTaps = 25;  // 5 x 5
+
+  void MakeLayerAndInput(unsigned weight_seed, int rows, int cols, int input_seed) {
+    layer_.in_channels = kInChannels;
+    layer_.out_channels = kOutChannels;
+    std::mt19937 rng(weight_seed);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (int i = 0; i < kInChannels * kOutChannels * kTaps; ++i) layer_.weights.push_back(u(rng));
+    for (int i = 0; i < kOutChannels; ++i) layer_.bias.push_back(u(rng));
+    in_.Reset(kInChannels, rows, cols);
+    for (int c = 0; c < kInChannels; ++c) {
+      cv::Mat plane = in_.Plane(c);
+      cv::RNG(input_seed + c).fill(plane, cv::RNG::UNIFORM, -1.0, 1.0);
+    }
   }
-  for (const ConvIsa isa : {ConvIsa::kScalar, ConvIsa::kAvx2, ConvIsa::kAvx512}) {
-    const KeyNetConv conv(layer, /*relu=*/false, isa);
-    SCOPED_TRACE(KeyNetConv::IsaName(conv.isa()));
-    KeyNetTensor out;
-    conv.Run(in, &out);
-    for (const auto& [o, y, x] :
-         {std::tuple{0, 0, 0}, {3, 18, 36}, {7, 9, 17}, {5, 0, 36}, {1, 18, 0}}) {
-      double sum = layer.bias[o];
-      for (int c = 0; c < 10; ++c) {
-        for (int ky = 0; ky < 5; ++ky) {
-          for (int kx = 0; kx < 5; ++kx) {
-            const int sy = y + ky - 2;
-            const int sx = x + kx - 2;
-            if (sy < 0 || sy >= 19 || sx < 0 || sx >= 37) continue;  // zero padding
-            sum += layer.Weight(o, c, ky, kx) * in.Plane(c).at<float>(sy, sx);
-          }
+
+  // Output channel `o` at (y, x), zero padding outside the input.
+  double DirectSum(int o, int y, int x) const {
+    double sum = layer_.bias[o];
+    for (int c = 0; c < kInChannels; ++c) {
+      for (int ky = 0; ky < 5; ++ky) {
+        for (int kx = 0; kx < 5; ++kx) {
+          const int sy = y + ky - 2;
+          const int sx = x + kx - 2;
+          if (sy < 0 || sy >= in_.rows() || sx < 0 || sx >= in_.cols()) continue;
+          sum += layer_.Weight(o, c, ky, kx) * in_.Plane(c).at<float>(sy, sx);
         }
       }
-      EXPECT_NEAR(out.Plane(o).at<float>(y, x), sum, 1e-4) << o << " " << y << " " << x;
     }
-    // The padding the next layer reads must stay zero.
-    EXPECT_EQ(out.data()[static_cast<std::size_t>(out.stride()) * 4 + 2 + 37], 0.0f);
+    return sum;
+  }
+
+  // The padding the next layer reads must stay zero behind the last column.
+  static void ExpectZeroPaddingBehindRow(const KeyNetTensor& out) {
+    EXPECT_EQ(out.data()[static_cast<std::size_t>(out.stride()) * 4 + 2 + out.cols()], 0.0f);
+  }
+
+  KeyNetConvLayer layer_;
+  KeyNetTensor in_;
+};
+
+TEST_F(KeyNetConvTest, ConvolutionMatchesDirectSum) {
+  MakeLayerAndInput(/*weight_seed=*/5, /*rows=*/19, /*cols=*/37, /*input_seed=*/0);
+  for (const ConvIsa isa : {ConvIsa::kScalar, ConvIsa::kAvx2, ConvIsa::kAvx512}) {
+    const KeyNetConv conv(layer_, /*relu=*/false, isa);
+    SCOPED_TRACE(KeyNetConv::IsaName(conv.isa()));
+    KeyNetTensor out;
+    conv.Run(in_, &out);
+    for (const auto& [o, y, x] :
+         {std::tuple{0, 0, 0}, {3, 18, 36}, {7, 9, 17}, {5, 0, 36}, {1, 18, 0}}) {
+      EXPECT_NEAR(out.Plane(o).at<float>(y, x), DirectSum(o, y, x), 1e-4)
+          << o << " " << y << " " << x;
+    }
+    ExpectZeroPaddingBehindRow(out);
   }
 }
 
@@ -145,34 +169,21 @@ TEST(KeyNetModelTest, ConvolutionMatchesDirectSum) {
     GTEST_SKIP() << "this CPU has no AVX-512: the Winograd path is not used"; \
   }
 
-TEST(KeyNetModelTest, WinogradConvolutionMatchesDirectSum) {
+TEST_F(KeyNetConvTest, WinogradConvolutionMatchesDirectSum) {
   // 200 columns: Winograd does 128 + 64 (both register-block widths), the direct kernel the last
   // 16; 23 rows exercise the ring of transformed rows past its wrap. Against a double-precision
   // direct sum at the corners, the Winograd / direct seam and inside, and everywhere against the
   // direct kernel.
   REQUIRE_WINOGRAD();
-  constexpr int kRows = 23;
-  constexpr int kCols = 200;
-  KeyNetConvLayer layer;
-  layer.in_channels = 10;
-  layer.out_channels = 8;
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  for (int i = 0; i < 10 * 8 * 25; ++i) layer.weights.push_back(u(rng));
-  for (int i = 0; i < 8; ++i) layer.bias.push_back(u(rng));
-  KeyNetTensor in(10, kRows, kCols);
-  for (int c = 0; c < 10; ++c) {
-    cv::Mat plane = in.Plane(c);
-    cv::RNG(100 + c).fill(plane, cv::RNG::UNIFORM, -1.0, 1.0);
-  }
-  const KeyNetConv winograd(layer, /*relu=*/false, ConvIsa::kAvx512, /*winograd=*/true);
-  const KeyNetConv direct(layer, /*relu=*/false, ConvIsa::kAvx512, /*winograd=*/false);
+  MakeLayerAndInput(/*weight_seed=*/11, /*rows=*/23, /*cols=*/200, /*input_seed=*/100);
+  const KeyNetConv winograd(layer_, /*relu=*/false, ConvIsa::kAvx512, /*winograd=*/true);
+  const KeyNetConv direct(layer_, /*relu=*/false, ConvIsa::kAvx512, /*winograd=*/false);
   ASSERT_TRUE(winograd.uses_winograd());
   ASSERT_FALSE(direct.uses_winograd());
   KeyNetTensor out;
   KeyNetTensor reference;
-  winograd.Run(in, &out);
-  direct.Run(in, &reference);
+  winograd.Run(in_, &out);
+  direct.Run(in_, &reference);
   for (const auto& [o, y, x] : {std::tuple{0, 0, 0},
                                 {7, 22, 199},
                                 {3, 11, 127},
@@ -181,22 +192,13 @@ TEST(KeyNetModelTest, WinogradConvolutionMatchesDirectSum) {
                                 {6, 22, 192},
                                 {2, 21, 63},
                                 {1, 1, 64}}) {
-    double sum = layer.bias[o];
-    for (int c = 0; c < 10; ++c) {
-      for (int ky = 0; ky < 5; ++ky) {
-        for (int kx = 0; kx < 5; ++kx) {
-          const int sy = y + ky - 2;
-          const int sx = x + kx - 2;
-          if (sy < 0 || sy >= kRows || sx < 0 || sx >= kCols) continue;
-          sum += layer.Weight(o, c, ky, kx) * in.Plane(c).at<float>(sy, sx);
-        }
-      }
-    }
-    EXPECT_NEAR(out.Plane(o).at<float>(y, x), sum, 1e-4) << o << " " << y << " " << x;
+    EXPECT_NEAR(out.Plane(o).at<float>(y, x), DirectSum(o, y, x), 1e-4)
+        << o << " " << y << " " << x;
   }
-  for (int o = 0; o < 8; ++o) EXPECT_LE(MaxAbsDiff(out.Plane(o), reference.Plane(o)), 1e-4) << o;
-  // The padding the next layer reads must stay zero behind the last column.
-  EXPECT_EQ(out.data()[static_cast<std::size_t>(out.stride()) * 4 + 2 + kCols], 0.0f);
+  for (int o = 0; o < kOutChannels; ++o) {
+    EXPECT_LE(MaxAbsDiff(out.Plane(o), reference.Plane(o)), 1e-4) << o;
+  }
+  ExpectZeroPaddingBehindRow(out);
 }
 
 TEST(KeyNetModelTest, WinogradScoreMapEqualsDirectOnRealFrame) {

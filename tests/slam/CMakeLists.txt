@@ -18,6 +18,7 @@ dropd_add_test_suite(dropd_slam_tests
     multi_map_test.cc
     pose_optimizer_test.cc
     slam_system_test.cc
+    static_instance_gate_test.cc
     synthetic_features.cc
     triangulation_test.cc
     vocabulary_cache_test.cc

@@ -144,7 +144,12 @@ TEST(DepthPriorPresetTest, PresetsSetTheDocumentedPolicies) {
   ApplyDepthPriorPreset("fixed", &noise, &reliability);
   EXPECT_EQ(noise.weighting, DepthWeighting::kRelative);
   EXPECT_DOUBLE_EQ(noise.predicted_correlation, 0.0);
+  // The fixed back end keeps the width it was always compared at, whatever the network; doubt
+  // takes the depth model's declared width again.
+  EXPECT_DOUBLE_EQ(noise.predicted_relative, 0.12);
+  EXPECT_FALSE(noise.predicted_relative_from_model);
   ApplyDepthPriorPreset("doubt", &noise, &reliability);
+  EXPECT_TRUE(noise.predicted_relative_from_model);
   EXPECT_EQ(noise.loss, DepthPriorLoss::kSplitCauchy);
   EXPECT_TRUE(reliability.enabled);
   EXPECT_GT(noise.predicted_correlation, 0.0);

@@ -3,6 +3,8 @@
 dropd_add_test_suite(dropd_system_tests
   SOURCES
     system_test.cc
+    tracking_pipeline_test.cc
   LIBS
     dropd::system
-    dropd::sim)
+    dropd::sim
+    dropd::perception)

@@ -19,9 +19,14 @@ struct FrameLog {
   std::string state;
   std::string method;
   int keypoints = 0;
-  int removed_dynamic = 0;        // dropped by class: inside the dilated segmentation mask
+  int removed_dynamic = 0;        // dropped by class: inside the dilated mask and not kept
   int dropped_geometry = 0;       // dropped by the motion consistency check
   int culled_dynamic_points = 0;  // map points the motion check culled
+  // Static-instance check (slam.static_instances): class-masked keypoints of instances measured
+  // static that tracking used (not counted in removed_dynamic), and map points culled when such
+  // an instance started to move.
+  int kept_static_instance = 0;
+  int culled_instance_points = 0;
   int without_depth = 0;
   int matches = 0;
   int inliers = 0;

@@ -12,6 +12,8 @@ void FrameSummary::Add(const FrameLog& f) {
   dropped_by_class_ += f.removed_dynamic;
   dropped_by_geometry_ += f.dropped_geometry;
   culled_map_points_ += f.culled_dynamic_points;
+  kept_static_instance_ += f.kept_static_instance;
+  culled_instance_points_ += f.culled_instance_points;
   timings_.Add(f.timings_ms);
 }
 

@@ -27,6 +27,8 @@ class FrameSummary {
   long dropped_by_class() const { return dropped_by_class_; }
   long dropped_by_geometry() const { return dropped_by_geometry_; }
   long culled_map_points() const { return culled_map_points_; }
+  long kept_static_instance() const { return kept_static_instance_; }
+  long culled_instance_points() const { return culled_instance_points_; }
   const TimingSeries& timings() const { return timings_; }
 
  private:
@@ -34,6 +36,7 @@ class FrameSummary {
   int tracked_ = 0, weak_ = 0, lost_ = 0, unusable_ = 0, keyframes_inserted_ = 0;
   std::string first_error_;
   long dropped_by_class_ = 0, dropped_by_geometry_ = 0, culled_map_points_ = 0;
+  long kept_static_instance_ = 0, culled_instance_points_ = 0;
   TimingSeries timings_;
 };
 

@@ -17,8 +17,9 @@ namespace {
 // Columns before the timings, in file order.
 constexpr const char* kBaseHeader =
     "index,timestamp,state,method,keypoints,removed_dynamic,without_depth,matches,inliers,"
-    "keyframe,depth_scale,depth_sigma_factor,dropped_geometry,culled_dynamic_points";
-constexpr std::size_t kBaseColumns = 14;
+    "keyframe,depth_scale,depth_sigma_factor,dropped_geometry,culled_dynamic_points,"
+    "kept_static_instance,culled_instance_points";
+constexpr std::size_t kBaseColumns = 16;
 constexpr int kSecondsDecimals = 6;  // timestamps and depth scale factors
 constexpr int kMsDecimals = 3;       // timings
 
@@ -62,7 +63,8 @@ std::string FramesCsvWriter::Row(const FrameLog& f, const std::vector<std::strin
   out << f.timestamp << "," << f.state << "," << f.method << "," << f.keypoints << ","
       << f.removed_dynamic << "," << f.without_depth << "," << f.matches << "," << f.inliers << ","
       << (f.keyframe ? 1 : 0) << "," << f.depth_scale << "," << f.depth_sigma_factor << ","
-      << f.dropped_geometry << "," << f.culled_dynamic_points;
+      << f.dropped_geometry << "," << f.culled_dynamic_points << "," << f.kept_static_instance
+      << "," << f.culled_instance_points;
   out.precision(kMsDecimals);
   for (const auto& k : timing_keys) {
     const auto it = f.timings_ms.find(k);

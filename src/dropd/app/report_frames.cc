@@ -40,7 +40,7 @@ int CountDropped(const std::vector<bool>& dropped) {
 }
 
 cv::Mat Render(const frontend::FeatureFrame& f, const io::InputFrame& input,
-               const std::vector<bool>& dropped_by_geometry) {
+               const std::vector<bool>& dropped_by_geometry, const std::vector<int>& kept_held) {
   const cv::Mat image = !input.image.empty() ? input.image : f.color;
   // Keypoints the motion check dropped are drawn as red crosses; those inside the class mask were
   // removed before and show as the mask panel.
@@ -49,12 +49,20 @@ cv::Mat Render(const frontend::FeatureFrame& f, const io::InputFrame& input,
     const bool dropped = i < dropped_by_geometry.size() && dropped_by_geometry[i];
     (dropped ? by_geometry : kept).push_back(f.keypoints[i]);
   }
+  std::vector<cv::KeyPoint> kept_instance;
+  for (int j : kept_held) {
+    if (j >= 0 && static_cast<std::size_t>(j) < f.held.size()) {
+      kept_instance.push_back(f.held.keypoints[j]);
+    }
+  }
+  const int by_class = f.num_removed_dynamic - static_cast<int>(kept_instance.size());
   std::vector<cv::Mat> panels;
   panels.push_back(frontend::DrawKeypoints(
       image, kept,
-      std::to_string(kept.size()) + " static, " + std::to_string(f.num_removed_dynamic) +
-          " dropped by class, " + std::to_string(by_geometry.size()) + " by geometry (x)",
-      by_geometry));
+      std::to_string(kept.size()) + " static, " + std::to_string(by_class) + " dropped by class, " +
+          std::to_string(by_geometry.size()) + " by geometry (x), " +
+          std::to_string(kept_instance.size()) + " static instance (<>)",
+      by_geometry, kept_instance));
   if (!f.dynamic_mask.empty()) {
     panels.push_back(frontend::OverlayMask(image, f.dynamic_mask, "dilated dynamic mask"));
   }
@@ -102,10 +110,11 @@ bool ReportFrameSampler::Chosen(std::size_t position) const {
 }
 
 void ReportFrameSampler::Offer(const frontend::FeatureFrame& features, const io::InputFrame& input,
-                               const std::vector<bool>& dropped_by_geometry) {
+                               const std::vector<bool>& dropped_by_geometry,
+                               const std::vector<int>& kept_static_instance) {
   const std::size_t position = seen_++;
   if (!Chosen(position) || !features.ok()) return;
-  cv::Mat picture = Render(features, input, dropped_by_geometry);
+  cv::Mat picture = Render(features, input, dropped_by_geometry, kept_static_instance);
   if (picture.empty()) return;
   cv::resize(picture, picture, cv::Size(), options_.scale, options_.scale, cv::INTER_AREA);
   std::vector<unsigned char> bytes;
@@ -114,12 +123,13 @@ void ReportFrameSampler::Offer(const frontend::FeatureFrame& features, const io:
   ReportImage image;
   image.index = features.index;
   image.timestamp = features.timestamp;
-  image.caption = "frame " + std::to_string(features.index) + ": " +
-                  std::to_string(features.num_detected) + " detected, " +
-                  std::to_string(features.size()) + " kept by the masks, " +
-                  std::to_string(features.num_removed_dynamic) + " dropped by class, " +
-                  std::to_string(CountDropped(dropped_by_geometry)) + " dropped by geometry, " +
-                  std::to_string(features.num_without_depth) + " without depth";
+  image.caption =
+      "frame " + std::to_string(features.index) + ": " + std::to_string(features.num_detected) +
+      " detected, " + std::to_string(features.size()) + " kept by the masks, " +
+      std::to_string(features.num_removed_dynamic - static_cast<int>(kept_static_instance.size())) +
+      " dropped by class, " + std::to_string(CountDropped(dropped_by_geometry)) +
+      " dropped by geometry, " + std::to_string(kept_static_instance.size()) +
+      " kept (static instance), " + std::to_string(features.num_without_depth) + " without depth";
   image.base64 = Base64Encode(bytes);
   images_.push_back(std::move(image));
 }

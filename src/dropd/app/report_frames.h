@@ -39,9 +39,12 @@ class ReportFrameSampler {
   ReportFrameSampler(std::optional<std::size_t> total_frames, const Options& options);
 
   // Call for every frame, in order; renders the chosen ones. `dropped_by_geometry` (per keypoint
-  // of `features`, may be empty) marks what the motion consistency check dropped after tracking.
+  // of `features`, may be empty) marks what the motion consistency check dropped after tracking,
+  // `kept_static_instance` (indices into features.held) the class-masked keypoints kept because
+  // their instance was measured static.
   void Offer(const frontend::FeatureFrame& features, const io::InputFrame& input,
-             const std::vector<bool>& dropped_by_geometry = {});
+             const std::vector<bool>& dropped_by_geometry = {},
+             const std::vector<int>& kept_static_instance = {});
   const std::vector<ReportImage>& images() const { return images_; }
 
  private:

@@ -82,6 +82,7 @@ std::vector<ReportFrameRow> ParseFramesCsv(const std::string& text, const std::s
       row.keypoints = integer("keypoints");
       row.removed_dynamic = integer("removed_dynamic");
       row.dropped_geometry = integer("dropped_geometry");
+      row.kept_static_instance = integer("kept_static_instance");
       row.matches = integer("matches");
       row.inliers = integer("inliers");
       row.keyframe = integer("keyframe") != 0;

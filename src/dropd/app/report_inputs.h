@@ -24,6 +24,7 @@ struct ReportFrameRow {
   int keypoints = 0;
   int removed_dynamic = 0;   // dropped by class (mask)
   int dropped_geometry = 0;  // dropped by the motion consistency check (0 in older files)
+  int kept_static_instance = 0;  // class-masked but kept: instance measured static (0 in older)
   int matches = 0;
   int inliers = 0;
   bool keyframe = false;

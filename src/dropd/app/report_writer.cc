@@ -163,11 +163,14 @@ std::string TrackingSection(const std::vector<ReportFrameRow>& frames, double t0
   SvgSeries keyframes{"keyframe inserted", kErrorColour, {}, {}, true};
   SvgSeries by_class{"dropped by class", "#c46bd6", {}, {}, false};
   SvgSeries by_geometry{"dropped by geometry", "#e07b26", {}, {}, false};
+  SvgSeries kept_static{"kept: static instance", "#2a9d8f", {}, {}, false};
   for (const auto& f : frames) {
     by_class.x.push_back(f.timestamp - t0);
     by_class.y.push_back(f.removed_dynamic);
     by_geometry.x.push_back(f.timestamp - t0);
     by_geometry.y.push_back(f.dropped_geometry);
+    kept_static.x.push_back(f.timestamp - t0);
+    kept_static.y.push_back(f.kept_static_instance);
     times.push_back(f.timestamp - t0);
     states.push_back(f.state);
     keypoints.x.push_back(f.timestamp - t0);
@@ -196,7 +199,7 @@ std::string TrackingSection(const std::vector<ReportFrameRow>& frames, double t0
   o.title = "keypoints and tracking inliers per frame";
   o.x_label = "time [s]";
   o.y_label = "count";
-  s << LineChartSvg({keypoints, inliers, keyframes, by_class, by_geometry}, o);
+  s << LineChartSvg({keypoints, inliers, keyframes, by_class, by_geometry, kept_static}, o);
   return s.str();
 }
 
@@ -234,7 +237,8 @@ std::string FramesSection(const std::vector<ReportImage>& images) {
            "use <code>dropd run --report</code>).</p>";
   }
   s << "<p class=\"note\">Left: static keypoints (colour = pyramid level; red crosses: "
-       "dropped by the motion consistency check, slam.motion_check); middle: dilated "
+       "dropped by the motion consistency check, slam.motion_check; green circles: keypoints of "
+       "detected instances measured static and kept, slam.static_instances); middle: dilated "
        "dynamic mask; right: depth in false colour (metres).</p>";
   for (const auto& image : images) {
     s << "<figure><img alt=\"frame " << image.index << "\" src=\"data:" << image.mime << ";base64,"

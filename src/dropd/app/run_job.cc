@@ -40,8 +40,8 @@ RunJobResult RunToFolder(const RunConfig& config, const RunJobOptions& options) 
     sampler = std::make_unique<ReportFrameSampler>(ExpectedFrames(pipeline, config),
                                                    options.report_frames);
     hooks.inspect = [&](const frontend::FeatureFrame& f, const io::InputFrame& in,
-                        const std::vector<bool>& dropped_by_geometry) {
-      sampler->Offer(f, in, dropped_by_geometry);
+                        const slam::TrackingResult& r) {
+      sampler->Offer(f, in, r.dropped_by_geometry, r.kept_instance_keypoints);
     };
   }
   if (options.viewer != nullptr) {

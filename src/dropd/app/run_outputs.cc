@@ -61,10 +61,13 @@ nlohmann::json FrameCounts(const FrameSummary& frames) {
                       {"unusable_frames", frames.unusable()},
                       {"keyframes_inserted", frames.keyframes_inserted()}};
   if (frames.unusable() > 0) m["first_frame_error"] = frames.first_error();
-  // Keypoints summed over frames: inside a class mask vs. flagged by the motion check.
+  // Keypoints summed over frames: inside a class mask (and not kept), flagged by the motion check,
+  // and class-masked but kept because their instance was measured static.
   m["dynamic"] = {{"dropped_by_class", frames.dropped_by_class()},
                   {"dropped_by_geometry", frames.dropped_by_geometry()},
-                  {"culled_map_points", frames.culled_map_points()}};
+                  {"culled_map_points", frames.culled_map_points()},
+                  {"kept_static_instance", frames.kept_static_instance()},
+                  {"culled_instance_points", frames.culled_instance_points()}};
   return m;
 }
 

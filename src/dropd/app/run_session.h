@@ -29,10 +29,11 @@ struct RunHooks {
   // Called every `flush_every_frames` frames, e.g. to rewrite the trajectory on disk.
   std::function<void()> periodic;
   const std::atomic<bool>* stop = nullptr;  // set by SIGINT: finish the current frame, then stop
-  // Optional: sees every front-end output after it was tracked, with the keypoints the motion
-  // check dropped (per keypoint, empty if none); reports keep a few frames.
+  // Optional: sees every front-end output after it was tracked, with the tracker's verdict (the
+  // keypoints the motion check dropped, the held keypoints of static instances it kept); reports
+  // keep a few frames.
   std::function<void(const frontend::FeatureFrame&, const io::InputFrame&,
-                     const std::vector<bool>& dropped_by_geometry)>
+                     const slam::TrackingResult&)>
       inspect;
   // Optional: called on the tracking thread right after each frame is tracked (the live viewer
   // takes a snapshot here); must return quickly.

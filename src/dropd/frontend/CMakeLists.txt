@@ -4,5 +4,6 @@ dropd_add_layer(frontend
     depth_sampler.cc
     feature_visualization.cc
     frontend.cc
+    instance_labeler.cc
   DEPS
     dropd::perception)

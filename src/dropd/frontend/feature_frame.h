@@ -11,6 +11,7 @@
 
 #include "dropd/core/pinhole_camera.h"
 #include "dropd/core/types.h"
+#include "dropd/frontend/held_keypoints.h"
 
 namespace dropd::frontend {
 
@@ -24,6 +25,10 @@ struct FeatureFrame {
   cv::Mat descriptors;                  // N x 32, CV_8UC1 (256-bit ORB)
   std::vector<double> depths;           // metres, 0 = no valid depth
   AlignedVector<Vec3d> points_cam;      // valid only where depths[i] > 0
+
+  // Keypoints dropped by class, with their instance, for the static-instance check
+  // (Frontend::Options::hold_masked_keypoints); not part of the N keypoints above.
+  HeldKeypoints held;
 
   // What the back end needs to know about the depth source (for sigma_d and scale handling).
   bool depth_is_sensor = false;

@@ -22,6 +22,7 @@ constexpr float kOrbPatch = 31.0f;
 
 const cv::Scalar kWhite(255, 255, 255);
 const cv::Scalar kRed(0, 0, 255);
+const cv::Scalar kTeal(143, 157, 42);
 
 cv::Scalar LevelColour(int octave) {
   static const cv::Scalar kColours[] = {{0, 255, 0},   {255, 200, 0},  {255, 0, 255},
@@ -51,7 +52,8 @@ cv::Mat ToBgr(const cv::Mat& image) {
 }
 
 cv::Mat DrawKeypoints(const cv::Mat& image, const std::vector<cv::KeyPoint>& keypoints,
-                      const std::string& title, const std::vector<cv::KeyPoint>& removed) {
+                      const std::string& title, const std::vector<cv::KeyPoint>& removed,
+                      const std::vector<cv::KeyPoint>& kept) {
   cv::Mat canvas = ToBgr(image);
   for (const cv::KeyPoint& kp : keypoints) {
     const float scale = kp.size > 0.0f ? kp.size / kOrbPatch : 1.0f;
@@ -67,6 +69,9 @@ cv::Mat DrawKeypoints(const cv::Mat& image, const std::vector<cv::KeyPoint>& key
   }
   for (const cv::KeyPoint& kp : removed) {
     cv::drawMarker(canvas, kp.pt, kRed, cv::MARKER_TILTED_CROSS, 7, 1, cv::LINE_AA);
+  }
+  for (const cv::KeyPoint& kp : kept) {
+    cv::drawMarker(canvas, kp.pt, kTeal, cv::MARKER_DIAMOND, 7, 2, cv::LINE_AA);
   }
   return WithTitle(canvas, title);
 }

@@ -14,10 +14,12 @@ namespace dropd::frontend {
 // BGR copy of an 8-bit BGR or gray image.
 cv::Mat ToBgr(const cv::Mat& image);
 
-// Keypoints drawn on a copy of `image`; `removed` (e.g. dynamic ones) as red crosses. A title bar
-// with `title` is added on top.
+// Keypoints drawn on a copy of `image`; `removed` (e.g. dynamic ones) as red crosses, `kept`
+// (class-masked keypoints kept because their instance was measured static) as teal diamonds. A
+// title bar with `title` is added on top.
 cv::Mat DrawKeypoints(const cv::Mat& image, const std::vector<cv::KeyPoint>& keypoints,
-                      const std::string& title, const std::vector<cv::KeyPoint>& removed = {});
+                      const std::string& title, const std::vector<cv::KeyPoint>& removed = {},
+                      const std::vector<cv::KeyPoint>& kept = {});
 
 // Shades the cells of a `cell_px` grid that hold no keypoint, so gaps in coverage stand out.
 cv::Mat ShadeEmptyCells(const cv::Mat& bgr, const std::vector<cv::KeyPoint>& keypoints,

@@ -28,6 +28,7 @@ struct Frontend::ModuleOutputs {
   double keypoints_ms = 0.0;
   double descriptors_ms = 0.0;
   cv::Mat mask;  // dilated dynamic mask; empty when segmentation did not run or failed
+  InstanceLabels labels;  // per-instance labels (hold_masked_keypoints, segmented frames only)
   std::string segmentation_error;
   double segmentation_ms = 0.0;
 };
@@ -72,6 +73,7 @@ Frontend::Frontend(const PinholeCamera& camera, std::unique_ptr<perception::Dept
       detector_(std::move(detector)),
       segmenter_(std::move(segmenter)),
       mask_filter_(mask_options),
+      labeler_(mask_filter_),
       extractor_(options.descriptor),
       sampler_(options.depth_lookup),
       options_(options) {
@@ -107,10 +109,15 @@ void Frontend::RunModules(const io::InputFrame& frame, const cv::Mat& gray, Modu
   const auto segmentation_task = [&] {
     const Stopwatch watch;
     try {
-      out->mask = mask_filter_.BuildMask(segmenter_->Segment(frame), frame.image.size());
+      const std::vector<perception::Instance> instances = segmenter_->Segment(frame);
+      out->mask = mask_filter_.BuildMask(instances, frame.image.size());
+      if (options_.hold_masked_keypoints) {
+        out->labels = labeler_.Build(instances, frame.image.size());
+      }
     } catch (const std::exception& e) {
       out->segmentation_error = e.what();
       out->mask.release();
+      out->labels = InstanceLabels();
     }
     out->segmentation_ms = watch.ElapsedMs();
   };
@@ -148,10 +155,11 @@ void Frontend::Fuse(ModuleOutputs&& m, FeatureFrame* out) const {
   out->undistorted.reserve(n);
   out->depths.reserve(n);
   out->points_cam.reserve(n);
-  std::vector<int> rows;
+  std::vector<int> rows, held_rows;
   for (std::size_t i = 0; i < n; ++i) {
     if (!keep[i]) {
       ++out->num_removed_dynamic;
+      if (!m.labels.empty() && Hold(m, i, out)) held_rows.push_back(static_cast<int>(i));
       continue;
     }
     const cv::KeyPoint& kp = m.keypoints[i];
@@ -165,12 +173,35 @@ void Frontend::Fuse(ModuleOutputs&& m, FeatureFrame* out) const {
     if (depth <= 0.0) ++out->num_without_depth;
     rows.push_back(static_cast<int>(i));
   }
+  if (!out->held.empty()) {
+    out->held.instance_classes = m.labels.classes;
+    cv::Mat held_descriptors(static_cast<int>(out->held.size()),
+                             perception::OrbDescriptorExtractor::kDescriptorBytes, CV_8UC1);
+    for (int r = 0; r < held_descriptors.rows; ++r) {
+      m.descriptors.row(held_rows[r]).copyTo(held_descriptors.row(r));
+    }
+    out->held.descriptors = held_descriptors;
+  }
   out->descriptors.create(static_cast<int>(rows.size()),
                           perception::OrbDescriptorExtractor::kDescriptorBytes, CV_8UC1);
   for (std::size_t r = 0; r < rows.size(); ++r)
     m.descriptors.row(rows[r]).copyTo(out->descriptors.row(static_cast<int>(r)));
   if (options_.keep_depth_map) out->depth_map = std::move(m.depth);
   out->dynamic_mask = std::move(m.mask);
+}
+
+bool Frontend::Hold(const ModuleOutputs& m, std::size_t i, FeatureFrame* out) const {
+  const cv::KeyPoint& kp = m.keypoints[i];
+  const int instance = m.labels.DilatedAt(kp.pt);
+  if (instance < 0) return false;
+  HeldKeypoints& held = out->held;
+  held.keypoints.push_back(kp);
+  held.undistorted.push_back(camera_.UndistortPixel(Vec2d(kp.pt.x, kp.pt.y)));
+  held.depths.push_back(sampler_.Sample(m.depth, kp.pt));
+  held.instance.push_back(instance);
+  held.on_instance.push_back(m.labels.OnBody(kp.pt, instance));
+  held.shared.push_back(m.labels.Shared(kp.pt));
+  return true;
 }
 
 FeatureFrame Frontend::Process(const io::InputFrame& frame) {

@@ -20,6 +20,7 @@
 #include "dropd/core/thread_pool.h"
 #include "dropd/frontend/depth_sampler.h"
 #include "dropd/frontend/feature_frame.h"
+#include "dropd/frontend/instance_labeler.h"
 #include "dropd/io/input_frame.h"
 #include "dropd/perception/depth_estimator.h"
 #include "dropd/perception/dynamic_mask_filter.h"
@@ -48,6 +49,11 @@ class Frontend {
     // largest cost with the shipped 640x640 YOLO (docs/benchmarks.md).
     int segmentation_every = 1;
     int carried_mask_growth_px = 4;
+    // Keep the keypoints the class masks drop, with their instance, in FeatureFrame::held for the
+    // back end's static-instance check (slam.static_instances, which sets this): a person who is
+    // measured static keeps its features. Only segmented frames hold keypoints; a carried mask
+    // has no instances, so its keypoints are dropped as without this.
+    bool hold_masked_keypoints = false;
     DepthSampler::Options depth_lookup;
     perception::OrbDescriptorExtractor::Options descriptor;
 
@@ -78,6 +84,8 @@ class Frontend {
   struct ModuleOutputs;
   void RunModules(const io::InputFrame& frame, const cv::Mat& gray, ModuleOutputs* out);
   void Fuse(ModuleOutputs&& modules, FeatureFrame* frame) const;
+  // Appends masked keypoint i to frame->held when it lies on a labelled dynamic instance.
+  bool Hold(const ModuleOutputs& modules, std::size_t i, FeatureFrame* frame) const;
   bool SegmentThisFrame() const;
   void RecordMask(const ModuleOutputs& out);
   cv::Mat CarriedMask();
@@ -87,6 +95,7 @@ class Frontend {
   std::unique_ptr<perception::KeypointDetector> detector_;
   std::unique_ptr<perception::InstanceSegmenter> segmenter_;
   perception::DynamicMaskFilter mask_filter_;
+  InstanceLabeler labeler_;  // per-instance labels of mask_filter_'s instances
   perception::OrbDescriptorExtractor extractor_;
   DepthSampler sampler_;
   Options options_;

@@ -17,6 +17,8 @@ set(DROPD_PERCEPTION_SOURCES
   keypoint_coverage.cc
   keypoint_factory.cc
   keypoint_pyramid.cc
+  keypoint_refiner.cc
+  keypoint_repeatability.cc
   keypoint_selection.cc
   letterbox.cc
   network_depth_estimator.cc

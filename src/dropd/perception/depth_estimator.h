@@ -5,6 +5,7 @@
 // It takes the whole InputFrame so that sensor and simulated depth can read InputFrame::depth.
 
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 
 #include "dropd/io/input_frame.h"
@@ -24,6 +25,12 @@ class DepthEstimator {
   virtual std::string Name() const = 0;
   // True for sensor depth (and simulated sensor depth): the back end then uses sensor noise models.
   virtual bool IsSensor() const { return false; }
+  // The relative sigma (fraction of depth) of this source's predictions after per-frame scale
+  // alignment, as measured for the model, which the back end's depth priors take unless the
+  // config sets slam.depth_noise.predicted_relative; nullopt = not declared. Networks differ by
+  // more than 2x here (FastDepth vs Depth Anything V2), and a prior narrower than the real error
+  // holds the map in the network's shape while a wider one throws information away.
+  virtual std::optional<double> RelativeSigma() const { return std::nullopt; }
 };
 
 }  // namespace dropd::perception

@@ -19,6 +19,11 @@ constexpr int kDepthAnythingShortSide = 518;
 constexpr int kUniDepthWidth = 616;
 constexpr int kUniDepthHeight = 462;
 constexpr int kUniDepthDepthOutput = 1;  // forward() returns (K, depth, depth_ssi, confidence)
+// FastDepth's error after per-frame scale alignment: AbsRel 0.27 on the real fr1/xyz clip, 0.17
+// on the photo suite's renders and 0.30 on their photographs (docs/benchmarks.md); priors of 12 %
+// (right for Depth Anything V2's 0.09) left the hovering suite sequences at 3x their exact-depth
+// ATE, 30 % at 1.6-2.1x (docs/results.md, "Priors as wide as the network's error").
+constexpr double kFastDepthRelativeSigma = 0.3;
 // Best truncations of the paper's depth-scaling ablation (fr3/walking_xyz).
 constexpr float kDepthAnythingMaxDepth = 7.5f;
 constexpr float kUniDepthMaxDepth = 3.0f;
@@ -39,6 +44,7 @@ NetworkDepthEstimator::Options FastDepthOptions(const std::filesystem::path& mod
   options.output_units = "metres";
   options.range.d_min = kNyuMinDepth;
   options.range.d_max = kNyuMaxDepth;
+  options.relative_sigma = kFastDepthRelativeSigma;
   return options;
 }
 

@@ -2,8 +2,11 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <set>
+#include <tuple>
 
 #include "dropd/core/errors.h"
 #include "dropd/core/option_limits.h"
@@ -57,10 +60,17 @@ void KeyNetDetector::Options::Check() const {
     throw ConfigError(k + "level_budget_exponent", "must be >= 0");
   CheckThreadCount(k + "num_threads", num_threads, 1);
   if (!(base_scale >= 1.0)) throw ConfigError(k + "base_scale", "must be >= 1");
+  if (!(score_scale >= 1.0 && score_scale <= kMaxScoreScale)) {
+    throw ConfigError(k + "score_scale", "must be in [1, " +
+                                             std::to_string(static_cast<int>(kMaxScoreScale)) +
+                                             "], got " + std::to_string(score_scale));
+  }
+  refinement.Check();
   selection.Check();
 }
 
-KeyNetDetector::KeyNetDetector(const Options& options) : options_(options) {
+KeyNetDetector::KeyNetDetector(const Options& options)
+    : options_(options), refiner_(options.refinement) {
   options_.Check();
   KeyNetModel::Options model_options;
   model_options.num_threads = options_.num_threads;
@@ -106,7 +116,7 @@ void KeyNetDetector::SharedLevels(const LevelVisitor& visit) const {
     const KeyNetTensor& f2 = feature(j + 2);
     visit(k, chain_[static_cast<std::size_t>(j)],
           model_->ScoreFromFeatures(f0, f1, f2, &workspace_),
-          options_.base_scale * std::pow(options_.scale_factor, k));
+          network_scale() * std::pow(options_.scale_factor, k));
   }
 }
 
@@ -121,7 +131,7 @@ void KeyNetDetector::IndependentLevels(const LevelVisitor& visit) const {
     }
     if (!LevelUsable(chain_[i].size())) break;
     visit(k, chain_[i], model_->ScoreMap(chain_[i], &workspace_),
-          options_.base_scale * std::pow(options_.scale_factor, k));
+          network_scale() * std::pow(options_.scale_factor, k));
   }
 }
 
@@ -130,10 +140,10 @@ void KeyNetDetector::ForEachLevel(const cv::Mat& gray, const LevelVisitor& visit
     throw InputError("", "Key.Net detection needs a non-empty CV_8UC1 image");
   }
   if (chain_.empty()) chain_.emplace_back();
-  if (options_.base_scale == 1.0) {
+  if (network_scale() == 1.0) {
     gray.convertTo(chain_[0], CV_32F, 1.0 / 255.0);
   } else {
-    cv::resize(gray, base_, LevelSize(gray.size(), options_.base_scale), 0.0, 0.0, cv::INTER_AREA);
+    cv::resize(gray, base_, LevelSize(gray.size(), network_scale()), 0.0, 0.0, cv::INTER_AREA);
     base_.convertTo(chain_[0], CV_32F, 1.0 / 255.0);
   }
   if (chain_step_ > 0) {
@@ -160,17 +170,26 @@ std::vector<cv::KeyPoint> KeyNetDetector::Candidates(const cv::Mat& score, int l
       score, local_max,
       cv::getStructuringElement(cv::MORPH_RECT, cv::Size(options_.nms_size, options_.nms_size)));
   std::vector<cv::KeyPoint> out;
-  const int b = options_.border_px;
+  // On a coarse map the border must keep the full-resolution ORB patch inside the full-resolution
+  // level (the refinement keeps it there too).
+  const int b = coarse() ? static_cast<int>(std::ceil(options_.border_px / options_.score_scale))
+                         : options_.border_px;
   const float threshold =
       std::max(options_.score_threshold, model_->FlatResponse() + options_.min_score_above_flat);
-  for (int y = b; y < score.rows - b; ++y) {
+  const int edge = coarse() ? std::max(b, 1) : b;  // the parabola reads both neighbours
+  for (int y = edge; y < score.rows - edge; ++y) {
     const float* s = score.ptr<float>(y);
     const float* m = local_max.ptr<float>(y);
-    for (int x = b; x < score.cols - b; ++x) {
+    for (int x = edge; x < score.cols - edge; ++x) {
       if (s[x] > threshold && s[x] >= m[x]) {
-        const cv::Point2f pt = LevelToImage(
-            cv::Point2f(static_cast<float>(x), static_cast<float>(y)), score.size(), full_size);
-        out.emplace_back(pt, static_cast<float>(kOrbPatchSize * scale), -1.0f, s[x], level);
+        cv::Point2f at(static_cast<float>(x), static_cast<float>(y));
+        if (coarse()) {  // a coarse pixel spans several fine ones: place the peak between pixels
+          at.x += KeypointRefiner::ParabolaVertex(s[x - 1], s[x], s[x + 1]);
+          at.y += KeypointRefiner::ParabolaVertex(score.ptr<float>(y - 1)[x], s[x],
+                                                  score.ptr<float>(y + 1)[x]);
+        }
+        out.emplace_back(LevelToImage(at, score.size(), full_size),
+                         static_cast<float>(kOrbPatchSize * scale), -1.0f, s[x], level);
       }
     }
   }
@@ -181,7 +200,9 @@ std::vector<cv::KeyPoint> KeyNetDetector::Detect(const cv::Mat& gray, int budget
   std::vector<std::vector<cv::KeyPoint>> candidates;
   std::vector<cv::Mat> level_images;  // headers of chain_ entries, valid until the next frame
   ForEachLevel(gray, [&](int k, const cv::Mat& image, const cv::Mat& score, double scale) {
-    candidates.push_back(Candidates(score, k, scale, gray.size()));
+    // Keypoints carry their full-resolution level's scale; the coarse map only finds them.
+    const double keypoint_scale = scale / options_.score_scale;
+    candidates.push_back(Candidates(score, k, keypoint_scale, gray.size()));
     level_images.push_back(image);
   });
   if (budget <= 0 || candidates.empty()) return {};
@@ -190,8 +211,60 @@ std::vector<cv::KeyPoint> KeyNetDetector::Detect(const cv::Mat& gray, int budget
                   options_.level_budget_exponent);
   std::vector<cv::KeyPoint> keypoints =
       SelectAcrossLevels(candidates, quotas, gray.size(), options_.selection);
-  OrientOnLevels(level_images, gray.size(), &keypoints);
+  if (coarse()) {
+    FineLevels(gray, candidates.size());
+    RefineOnFineLevels(gray.size(), &keypoints);
+    OrientOnLevels(fine_levels_, gray.size(), &keypoints);
+  } else {
+    OrientOnLevels(level_images, gray.size(), &keypoints);
+  }
   return keypoints;
+}
+
+void KeyNetDetector::FineLevels(const cv::Mat& gray, std::size_t count) const {
+  fine_levels_.resize(count);
+  if (options_.base_scale == 1.0) {
+    gray.convertTo(fine_levels_[0], CV_32F, 1.0 / 255.0);
+  } else {
+    cv::resize(gray, fine_base_, LevelSize(gray.size(), options_.base_scale), 0.0, 0.0,
+               cv::INTER_AREA);
+    fine_base_.convertTo(fine_levels_[0], CV_32F, 1.0 / 255.0);
+  }
+  for (std::size_t k = 1; k < count; ++k) {
+    KeyNetModel::PyrDown(fine_levels_[k - 1], &fine_levels_[k], &workspace_.blurred,
+                         options_.scale_factor);
+  }
+}
+
+void KeyNetDetector::RefineOnFineLevels(cv::Size image_size,
+                                        std::vector<cv::KeyPoint>* keypoints) const {
+  // Strongest first, so that of two keypoints refined onto the same level pixel the stronger stays.
+  std::stable_sort(
+      keypoints->begin(), keypoints->end(),
+      [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+  const float border = static_cast<float>(options_.border_px);
+  const auto inside = [&](const cv::Point2f& p, cv::Size size) {
+    return p.x >= border && p.y >= border && p.x <= static_cast<float>(size.width - 1) - border &&
+           p.y <= static_cast<float>(size.height - 1) - border;
+  };
+  std::set<std::tuple<int, int, int>> taken;  // (octave, level x, level y)
+  std::vector<cv::KeyPoint> kept;
+  kept.reserve(keypoints->size());
+  for (cv::KeyPoint kp : *keypoints) {
+    const cv::Mat& level = fine_levels_[static_cast<std::size_t>(kp.octave)];
+    const cv::Point2f start = ImageToLevel(kp.pt, image_size, level.size());
+    cv::Point2f refined = refiner_.Refine(level, start);
+    if (!inside(refined, level.size())) refined = start;
+    if (!taken
+             .emplace(kp.octave, static_cast<int>(std::lround(refined.x)),
+                      static_cast<int>(std::lround(refined.y)))
+             .second) {
+      continue;
+    }
+    kp.pt = LevelToImage(refined, level.size(), image_size);
+    kept.push_back(kp);
+  }
+  *keypoints = std::move(kept);
 }
 
 }  // namespace dropd::perception

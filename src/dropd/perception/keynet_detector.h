@@ -22,6 +22,7 @@
 
 #include "dropd/perception/keynet_model.h"
 #include "dropd/perception/keypoint_detector.h"
+#include "dropd/perception/keypoint_refiner.h"
 #include "dropd/perception/keypoint_selection.h"
 
 namespace dropd::perception {
@@ -37,6 +38,16 @@ class KeyNetDetector : public KeypointDetector {
     // descriptors are still computed at the right level; octave 0 then means scale base_scale.
     double base_scale = 1.0;
     double scale_factor = 1.2;  // between levels; 1.2^m shares network features
+    // Speed trade-off that keeps full-resolution keypoints: > 1 runs the score network on the
+    // pyramid downscaled by this factor (on top of base_scale), ~score_scale^-2 of its cost. Each
+    // level's candidates are the maxima of that coarse map, placed between its pixels by a
+    // parabola, mapped onto the level's full-resolution image and optionally moved there to a
+    // corner nearby (`refinement`, off by default), so positions, sizes, octaves, orientations and
+    // ORB descriptors are those of the full-resolution level. 1 = off. What it costs:
+    // docs/benchmarks.md "2026-12-18, stop 15".
+    double score_scale = 1.0;
+    static constexpr double kMaxScoreScale = 4.0;  // beyond, too few maxima survive
+    KeypointRefiner::Options refinement;           // used when score_scale > 1
     // Side of the non-maximum suppression window, odd, level px. Key.Net score maps are smooth
     // (4 stacked 5x5 layers): 3 is needed for ~2000 maxima per 640x480 frame over 5 levels.
     // Key.Net's reference extractor uses 15 (configs/paper_*.yaml): about 1000 maxima on a fr1/xyz
@@ -89,6 +100,14 @@ class KeyNetDetector : public KeypointDetector {
   bool LevelUsable(cv::Size size) const;
   std::vector<cv::KeyPoint> Candidates(const cv::Mat& score, int level, double scale,
                                        cv::Size full_size) const;
+  // score_scale > 1: fills fine_levels_ with the first `count` full-resolution level images
+  // (CV_32FC1), level 0 at base_scale.
+  void FineLevels(const cv::Mat& gray, std::size_t count) const;
+  // Moves each keypoint to its refined position on fine_levels_[octave] and drops keypoints that
+  // land on the same level pixel as a stronger one.
+  void RefineOnFineLevels(cv::Size image_size, std::vector<cv::KeyPoint>* keypoints) const;
+  double network_scale() const { return options_.base_scale * options_.score_scale; }
+  bool coarse() const { return options_.score_scale > 1.0; }
 
   static constexpr int kFeatureSlots = KeyNetWeights::kNumInternalLevels;
 
@@ -99,8 +118,11 @@ class KeyNetDetector : public KeypointDetector {
   mutable KeyNetWorkspace workspace_;
   mutable std::vector<cv::Mat> chain_;  // level (or 1.2 chain) images, CV_32FC1
   mutable ScratchImage local_max_;
-  mutable cv::Mat base_;  // the downscaled input when base_scale > 1
-  int chain_step_ = 0;    // m with scale_factor = 1.2^m, 0 if it is not a power
+  mutable cv::Mat base_;                      // the downscaled input when base_scale > 1
+  mutable std::vector<cv::Mat> fine_levels_;  // score_scale > 1: full-resolution levels
+  mutable cv::Mat fine_base_;                 // ... and level 0 before conversion to float
+  KeypointRefiner refiner_;
+  int chain_step_ = 0;  // m with scale_factor = 1.2^m, 0 if it is not a power
 };
 
 }  // namespace dropd::perception

@@ -46,6 +46,8 @@ class NetworkDepthEstimator : public DepthEstimator {
     // Output pixels whose bilinear footprint has less valid weight than this stay invalid when the
     // map is resized to the image: 0.5 keeps hole outlines where they were.
     double min_valid_weight = 0.5;
+    // The model's measured relative depth sigma (DepthEstimator::RelativeSigma); 0 = undeclared.
+    double relative_sigma = 0.0;
 
     // Throws ConfigError naming "depth.<key>".
     void Check() const;
@@ -57,6 +59,10 @@ class NetworkDepthEstimator : public DepthEstimator {
 
   cv::Mat Estimate(const io::InputFrame& frame) override;
   std::string Name() const override { return options_.name; }
+  std::optional<double> RelativeSigma() const override {
+    if (options_.relative_sigma > 0.0) return options_.relative_sigma;
+    return std::nullopt;
+  }
 
   // The network input resolution used for an image of `image_size`.
   cv::Size NetworkInputSize(cv::Size image_size) const {

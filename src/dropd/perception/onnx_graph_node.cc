@@ -2,25 +2,12 @@
 
 #include <cstring>
 
+#include "dropd/perception/onnx_proto_fields.h"
 #include "dropd/perception/proto_wire_reader.h"
 #include "dropd/perception/proto_wire_writer.h"
 
 namespace dropd::perception {
 namespace {
-
-// Field numbers and enum values of onnx.proto.
-constexpr int kNodeInput = 1;
-constexpr int kNodeOutput = 2;
-constexpr int kNodeName = 3;
-constexpr int kNodeOpType = 4;
-constexpr int kNodeAttribute = 5;
-constexpr int kAttributeName = 1;
-constexpr int kAttributeFloat = 2;
-constexpr int kAttributeString = 4;
-constexpr int kAttributeInts = 8;
-constexpr int kAttributeType = 20;
-constexpr int kAttributeTypeFloat = 1;
-constexpr int kAttributeTypeInts = 7;
 
 void ParseAttribute(std::string_view bytes, OnnxGraphNode* node) {
   std::string name;

@@ -9,16 +9,12 @@
 #include "dropd/core/errors.h"
 #include "dropd/perception/onnx_graph_node.h"
 #include "dropd/perception/onnx_model_editor.h"
+#include "dropd/perception/onnx_proto_fields.h"
 #include "dropd/perception/proto_wire_reader.h"
 #include "dropd/perception/proto_wire_writer.h"
 
 namespace dropd::perception {
 namespace {
-
-// Field numbers and enum values of onnx.proto.
-constexpr int kModelGraph = 7;
-constexpr int kGraphNode = 1;
-constexpr int kGraphValueInfo = 13;
 
 constexpr int kRank = 4;  // the rules handle NCHW tensors (2D convolutions) only
 

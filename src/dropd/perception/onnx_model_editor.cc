@@ -6,32 +6,12 @@
 #include <utility>
 
 #include "dropd/perception/onnx_model_info.h"
+#include "dropd/perception/onnx_proto_fields.h"
 #include "dropd/perception/proto_wire_reader.h"
 #include "dropd/perception/proto_wire_writer.h"
 
 namespace dropd::perception {
 namespace {
-
-// Field numbers of onnx.proto.
-constexpr int kModelGraph = 7;
-constexpr int kGraphNode = 1;
-constexpr int kGraphInitializer = 5;
-constexpr int kGraphInput = 11;
-constexpr int kGraphOutput = 12;
-constexpr int kGraphValueInfo = 13;
-constexpr int kNodeInput = 1;
-constexpr int kNodeOutput = 2;
-constexpr int kNodeOpType = 4;
-constexpr int kNodeAttribute = 5;
-constexpr int kAttributeName = 1;
-constexpr int kAttributeTensor = 5;
-constexpr int kValueInfoName = 1;
-constexpr int kValueInfoType = 2;
-constexpr int kTypeTensor = 1;
-constexpr int kTensorTypeShape = 2;
-constexpr int kShapeDim = 1;
-constexpr int kDimValue = 1;
-constexpr int kDimParam = 2;
 
 // Room for edits that grow a message (longer varints, larger constants) without regrowing.
 constexpr std::size_t kSlackBytes = 4096;
@@ -91,7 +71,7 @@ std::string RewriteShape(std::string_view shape, const std::vector<int64_t>& dim
 std::string RewriteValueInfo(std::string_view value_info, const std::vector<int64_t>& dims) {
   return RewriteField(value_info, kValueInfoType, [&](std::string_view type) {
     return RewriteField(type, kTypeTensor, [&](std::string_view tensor_type) {
-      return RewriteField(tensor_type, kTensorTypeShape,
+      return RewriteField(tensor_type, kTypeTensorShape,
                           [&](std::string_view shape) { return RewriteShape(shape, dims); });
     });
   });

@@ -9,31 +9,11 @@
 #include <string_view>
 
 #include "dropd/core/errors.h"
+#include "dropd/perception/onnx_proto_fields.h"
 #include "dropd/perception/proto_wire_reader.h"
 
 namespace dropd::perception {
 namespace {
-
-// Field numbers of onnx.proto (ModelProto, GraphProto, ValueInfoProto, TypeProto, ...).
-constexpr int kModelIrVersion = 1;
-constexpr int kModelGraph = 7;
-constexpr int kModelOpsetImport = 8;
-constexpr int kModelMetadataProps = 14;
-constexpr int kEntryKey = 1;  // StringStringEntryProto
-constexpr int kEntryValue = 2;
-constexpr int kOpsetDomain = 1;
-constexpr int kOpsetVersion = 2;
-constexpr int kGraphNode = 1;
-constexpr int kGraphInitializer = 5;
-constexpr int kGraphInput = 11;
-constexpr int kGraphOutput = 12;
-constexpr int kTensorName = 8;
-constexpr int kValueInfoName = 1;
-constexpr int kValueInfoType = 2;
-constexpr int kTypeTensor = 1;
-constexpr int kTypeTensorShape = 2;
-constexpr int kShapeDim = 1;
-constexpr int kDimValue = 1;
 
 std::vector<int64_t> ParseShape(std::string_view shape_bytes) {
   std::vector<int64_t> shape;

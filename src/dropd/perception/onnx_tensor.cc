@@ -4,21 +4,12 @@
 #include <cstring>
 #include <type_traits>
 
+#include "dropd/perception/onnx_proto_fields.h"
 #include "dropd/perception/proto_wire_reader.h"
 #include "dropd/perception/proto_wire_writer.h"
 
 namespace dropd::perception {
 namespace {
-
-// TensorProto field numbers (onnx.proto).
-constexpr int kDims = 1;
-constexpr int kDataType = 2;
-constexpr int kFloatData = 4;
-constexpr int kInt64Data = 7;
-constexpr int kName = 8;
-constexpr int kRawData = 9;
-constexpr int kDataLocation = 14;
-constexpr uint64_t kExternalLocation = 1;
 
 // raw_data is little-endian by the ONNX spec; memcpy is only right on a little-endian host.
 static_assert(std::endian::native == std::endian::little, "ONNX raw_data decoding assumes LE");
@@ -69,7 +60,7 @@ std::vector<T> DecodeValues(std::string_view bytes, int typed_field, int64_t exp
   std::vector<T> values;
   ProtoWireReader tensor(bytes);
   while (tensor.Next()) {
-    if (tensor.field() == kRawData) {
+    if (tensor.field() == kTensorRawData) {
       values = FromRaw<T>(tensor.Bytes());
     } else if (tensor.field() == typed_field) {
       if constexpr (std::is_same_v<T, float>) {
@@ -90,12 +81,12 @@ std::vector<T> DecodeValues(std::string_view bytes, int typed_field, int64_t exp
 
 void WriteDims(const std::vector<int64_t>& dims, bool packed, ProtoWireWriter* out) {
   if (!packed) {
-    for (int64_t d : dims) out->Varint(kDims, static_cast<uint64_t>(d));
+    for (int64_t d : dims) out->Varint(kTensorDims, static_cast<uint64_t>(d));
     return;
   }
   std::string run;
   for (int64_t d : dims) ProtoWireWriter::AppendVarint(static_cast<uint64_t>(d), &run);
-  out->Bytes(kDims, run);
+  out->Bytes(kTensorDims, run);
 }
 
 }  // namespace
@@ -105,20 +96,21 @@ OnnxTensor OnnxTensor::Parse(std::string_view bytes) {
   tensor.bytes_ = bytes;
   ProtoWireReader reader(bytes);
   while (reader.Next()) {
-    if (reader.field() == kDims) {
+    if (reader.field() == kTensorDims) {
       tensor.dims_packed_ = reader.wire() == WireType::kLengthDelimited;
       AppendVarints(&reader, &tensor.dims_);
-    } else if (reader.field() == kDataType) {
+    } else if (reader.field() == kTensorDataType) {
       tensor.data_type_ = static_cast<int>(reader.Varint());
-    } else if (reader.field() == kName) {
+    } else if (reader.field() == kTensorName) {
       tensor.name_ = std::string(reader.Bytes());
-    } else if (reader.field() == kRawData) {
+    } else if (reader.field() == kTensorRawData) {
       reader.Bytes();
       tensor.has_raw_data_ = true;
-    } else if (reader.field() == kDataLocation && reader.Varint() == kExternalLocation) {
+    } else if (reader.field() == kTensorDataLocation &&
+               reader.Varint() == kTensorLocationExternal) {
       // Values in a side file: nothing here to decode or rewrite.
       throw ProtoWireError("tensor '" + tensor.name_ + "' keeps its data in an external file");
-    } else if (reader.field() != kDataLocation) {
+    } else if (reader.field() != kTensorDataLocation) {
       reader.Skip();
     }
   }
@@ -140,34 +132,34 @@ int64_t OnnxTensor::NumElements() const {
 
 std::vector<float> OnnxTensor::Floats() const {
   if (data_type_ != kFloat) throw ProtoWireError("tensor '" + name_ + "' is not FLOAT");
-  return DecodeValues<float>(bytes_, kFloatData, NumElements(), name_);
+  return DecodeValues<float>(bytes_, kTensorFloatData, NumElements(), name_);
 }
 
 std::vector<int64_t> OnnxTensor::Int64s() const {
   if (data_type_ != kInt64) throw ProtoWireError("tensor '" + name_ + "' is not INT64");
-  return DecodeValues<int64_t>(bytes_, kInt64Data, NumElements(), name_);
+  return DecodeValues<int64_t>(bytes_, kTensorInt64Data, NumElements(), name_);
 }
 
 std::string OnnxTensor::Encode(const std::vector<int64_t>& dims,
                                const std::vector<float>& values) const {
   if (data_type_ != kFloat) throw ProtoWireError("tensor '" + name_ + "' is not FLOAT");
   // float_data is declared packed in onnx.proto: a packed run is the raw little-endian floats.
-  return has_raw_data_ ? EncodeWith(dims, kRawData, ToRaw(values))
-                       : EncodeWith(dims, kFloatData, ToRaw(values));
+  return has_raw_data_ ? EncodeWith(dims, kTensorRawData, ToRaw(values))
+                       : EncodeWith(dims, kTensorFloatData, ToRaw(values));
 }
 
 std::string OnnxTensor::Encode(const std::vector<int64_t>& dims,
                                const std::vector<int64_t>& values) const {
   if (data_type_ != kInt64) throw ProtoWireError("tensor '" + name_ + "' is not INT64");
-  if (has_raw_data_) return EncodeWith(dims, kRawData, ToRaw(values));
+  if (has_raw_data_) return EncodeWith(dims, kTensorRawData, ToRaw(values));
   std::string run;
   for (int64_t v : values) ProtoWireWriter::AppendVarint(static_cast<uint64_t>(v), &run);
-  return EncodeWith(dims, kInt64Data, run);
+  return EncodeWith(dims, kTensorInt64Data, run);
 }
 
 std::string OnnxTensor::EncodeWith(const std::vector<int64_t>& dims, int data_field,
                                    const std::string& payload) const {
-  const int typed_field = data_type_ == kFloat ? kFloatData : kInt64Data;
+  const int typed_field = data_type_ == kFloat ? kTensorFloatData : kTensorInt64Data;
   ProtoWireWriter out;
   bool dims_written = false;
   bool data_written = false;
@@ -175,16 +167,16 @@ std::string OnnxTensor::EncodeWith(const std::vector<int64_t>& dims, int data_fi
   while (reader.Next()) {
     reader.Skip();
     const int field = reader.field();
-    if (field == kDims) {
+    if (field == kTensorDims) {
       // The new dims go where the first old one was; the rest of the old ones are dropped.
       if (!dims_written) WriteDims(dims, dims_packed_, &out);
       dims_written = true;
-    } else if (field == kRawData || field == typed_field) {
+    } else if (field == kTensorRawData || field == typed_field) {
       if (!data_written) out.Bytes(data_field, payload);
       data_written = true;
     } else {
-      if (!dims_written && field > kDims) WriteDims(dims, dims_packed_, &out);
-      dims_written = dims_written || field > kDims;
+      if (!dims_written && field > kTensorDims) WriteDims(dims, dims_packed_, &out);
+      dims_written = dims_written || field > kTensorDims;
       out.Raw(reader.FieldBytes());
     }
   }

@@ -33,6 +33,7 @@ class ScaledDepthEstimator : public DepthEstimator {
   cv::Mat Estimate(const io::InputFrame& frame) override;
   std::string Name() const override;
   bool IsSensor() const override { return inner_->IsSensor(); }
+  std::optional<double> RelativeSigma() const override { return inner_->RelativeSigma(); }
 
   // Scale applied to the last frame (1 for "raw"; NaN if "oracle" could not compute one).
   double last_scale() const { return last_scale_; }

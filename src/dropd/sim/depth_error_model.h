@@ -58,6 +58,9 @@ class DepthErrorModel {
     double coarse_factor = 1.0;    // >= 1: the network's internal resolution divisor
     double blur_sigma = 0.0;       // pixels, Gaussian blur of the upsampled prediction
     bool sensor = false;           // behaves like a depth sensor (DepthEstimator::IsSensor)
+    // The emulated network's relative sigma for the back end (DepthEstimator::RelativeSigma), as
+    // the real network declares it; 0 = undeclared.
+    double relative_sigma = 0.0;
     // Structured (shape) errors, 0 = off.
     double texture_depth_gain = 0.0;         // log depth per unit of luminance above its blur
     double texture_depth_sigma = 0.02;       // that blur's sigma, fraction of the image width

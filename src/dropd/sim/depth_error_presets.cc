@@ -14,6 +14,10 @@ namespace {
 // Network input sizes divide the 640-pixel image into their coarser internal grid.
 constexpr double kFastDepthCoarse = 640.0 / 224.0;
 constexpr double kVitCoarse = 640.0 / 518.0;
+// The presets that emulate FastDepth declare the relative sigma the real network does (its
+// measured error after scale alignment, perception/depth_presets.cc); the ViT presets declare none,
+// so the back end keeps its default, set for Depth Anything V2-class networks.
+constexpr double kFastDepthRelativeSigma = 0.3;
 // Kinect-style structured light: sigma_z = 1.425e-3 z^2 (Khoshelham and Elberink 2012).
 constexpr double kKinectNoise = 1.425e-3;
 
@@ -40,6 +44,7 @@ DepthErrorModel::Options FastDepth() {
   o.d_max = 10.0;  // NYU-v2 training range
   o.coarse_factor = kFastDepthCoarse;
   o.blur_sigma = 2.0;
+  o.relative_sigma = kFastDepthRelativeSigma;
   return o;
 }
 
@@ -67,6 +72,7 @@ DepthErrorModel::Options Structured() {
   o.edge_bleed = 0.04;
   o.texture_depth_gain = -1.3;  // brighter than its surroundings reads nearer
   o.texture_depth_sigma = 0.05;
+  o.relative_sigma = kFastDepthRelativeSigma;
   return o;
 }
 

@@ -27,6 +27,10 @@ class SimulatedDepthEstimator : public perception::DepthEstimator {
   cv::Mat Estimate(const io::InputFrame& frame) override;
   std::string Name() const override { return name_; }
   bool IsSensor() const override { return model_.options().sensor; }
+  std::optional<double> RelativeSigma() const override {
+    if (model_.options().relative_sigma > 0.0) return model_.options().relative_sigma;
+    return std::nullopt;
+  }
 
   const DepthErrorModel& model() const { return model_; }
 

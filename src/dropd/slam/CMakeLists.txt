@@ -30,6 +30,8 @@ dropd_add_layer(slam
     matcher_options.cc
     motion_consistency_check.cc
     motion_consistency_options.cc
+    static_instance_gate.cc
+    static_instance_options.cc
     motion_region_growth.cc
     frame_refiner.cc
     map_scale_anchor.cc

@@ -40,13 +40,22 @@ struct DepthNoiseOptions {
   // Sensor: sigma = max(sensor_min_sigma, sensor_quadratic * d^2)  [m].
   double sensor_quadratic = 0.0025;
   double sensor_min_sigma = 0.003;
-  // Predicted: sigma = max(predicted_min_sigma, predicted_relative * d)  [m]. Networks err by 10 %
-  // and more, in smooth, frame-correlated patterns; priors tighter than that hold the map in the
-  // network's distorted shape and keep bundle adjustment (and loop correction) from straightening
-  // it: on loop_room (simulated DAv2) 0.05 gave ATE 7.7 / 6.1 cm without / with loop closing,
-  // 0.12 gives 5.8 / 1.9 cm (docs/results.md). The online reliability estimate
-  // (depth_reliability_estimator.h) rescales this per frame and image region.
+  // Predicted: sigma = max(predicted_min_sigma, predicted_relative * d)  [m]. A network errs in
+  // smooth, frame-correlated patterns that repeat on a surface; priors tighter than its real error
+  // hold the map in its distorted shape and keep bundle adjustment (and loop correction) from
+  // straightening it, priors wider than it throw information away. So by default the width is
+  // the depth model's own declared error (DepthEstimator::RelativeSigma: FastDepth 0.3, measured
+  // 0.17-0.30 after scale alignment on the photo suite's renders), and predicted_relative is the
+  // fallback for models that declare none, set for Depth Anything V2-class networks (AbsRel 0.09
+  // after scaling): on loop_room (simulated DAv2) 0.05 gave ATE 7.7 / 6.1 cm without / with loop
+  // closing, 0.12 gives 5.8 / 1.9 cm; 0.3 there broke walking_people at 320x240 (3.5 -> 11.9 mm).
+  // With FastDepth, 0.12 left the hovering photo_room and photo_low_parallax at 3.3x / 3.1x their
+  // exact-depth ATE, 0.3 at 1.6x / 2.1x, at the cost of photo_corridor (2.1x -> 3.2x)
+  // (docs/results.md, "Priors as wide as the network's error"). The online reliability estimate
+  // (depth_reliability_estimator.h) widens this per frame and image region. Setting
+  // predicted_relative in a config overrides the model's value.
   double predicted_relative = 0.12;
+  bool predicted_relative_from_model = true;
   double predicted_min_sigma = 0.02;
 
   DepthWeighting weighting = DepthWeighting::kRelative;
@@ -73,8 +82,9 @@ struct DepthNoiseOptions {
   // A consistent shape error (a poster 30 % too near) otherwise holds the map in the network's
   // shape: Cauchy kernels do not help there, as the map starts where the priors are. 0 = off. On
   // the structured-depth test world (StructuredDepthTest) gain 0 / 1 / 3 / 10 / 30 gave keyframe
-  // ATE 59 / 16 / 12 / 5.5 / 4.3 mm, frame ATE 60 / 23 / 21 / 19 / 19 mm.
-  double predicted_evidence_gain = 10.0;
+  // ATE 59 / 16 / 12 / 5.5 / 4.3 mm, frame ATE 60 / 23 / 21 / 19 / 19 mm (with relative 0.12). With
+  // the wider priors, 100 (vs 10) halves the hovering sequences' error (docs/results.md).
+  double predicted_evidence_gain = 100.0;
   double sensor_evidence_gain = 0.0;
   // Tracking: a map point placed by one keyframe's network depth is uncertain along that
   // keyframe's ray (sigma_d, less once other keyframes triangulate it); that uncertainty, projected

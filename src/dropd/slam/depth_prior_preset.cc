@@ -3,6 +3,14 @@
 #include "dropd/core/errors.h"
 
 namespace dropd::slam {
+namespace {
+
+// The fixed relative depth sigma of the paper-like back ends, whatever the network: the width
+// every earlier comparison used (docs/results.md); DropD's default follows the depth model's
+// declared error instead (depth_noise_model.h).
+constexpr double kFixedPredictedRelative = 0.12;
+
+}  // namespace
 
 std::vector<std::string> DepthPriorPresetNames() { return {"doubt", "fixed", "orbslam3"}; }
 
@@ -12,6 +20,8 @@ void ApplyDepthPriorPreset(const std::string& name, DepthNoiseOptions* noise,
   if (name == "doubt") {
     noise->weighting = DepthWeighting::kRelative;
     noise->loss = DepthPriorLoss::kSplitCauchy;
+    noise->predicted_relative = defaults.predicted_relative;
+    noise->predicted_relative_from_model = defaults.predicted_relative_from_model;
     noise->predicted_correlation = defaults.predicted_correlation;
     noise->sensor_correlation = defaults.sensor_correlation;
     noise->predicted_evidence_gain = defaults.predicted_evidence_gain;
@@ -21,6 +31,8 @@ void ApplyDepthPriorPreset(const std::string& name, DepthNoiseOptions* noise,
   } else if (name == "fixed" || name == "orbslam3") {
     noise->weighting = name == "orbslam3" ? DepthWeighting::kOrbSlam3 : DepthWeighting::kRelative;
     noise->loss = DepthPriorLoss::kJointHuber;
+    noise->predicted_relative = kFixedPredictedRelative;
+    noise->predicted_relative_from_model = false;
     noise->predicted_correlation = 0.0;
     noise->sensor_correlation = 0.0;
     noise->predicted_evidence_gain = 0.0;

@@ -26,7 +26,11 @@ struct DepthReliabilityOptions {
   int min_samples = 15;            // fewer samples in a frame: keep the previous estimate
   double region_prior_samples = 10.0;  // pseudo-samples pulling a region toward the frame estimate
   double temporal_smoothing = 0.5;     // weight of the previous estimate in [0, 1)
-  double min_factor = 0.75;            // bounds of sigma_d / nominal sigma_d
+  // Bounds of sigma_d / nominal sigma_d. The map the predictions are compared with was itself
+  // built from the network's depth wherever parallax is small, so agreement is partly circular:
+  // a hovering camera's network "agrees" with the map it made (photo_room: median factor 0.9 at
+  // a 0.75 floor). The estimate may therefore widen the priors, never narrow them below nominal.
+  double min_factor = 1.0;
   double max_factor = 4.0;
 
   void Check() const;  // ConfigError naming slam.depth_reliability.<key>

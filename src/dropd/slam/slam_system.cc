@@ -19,6 +19,7 @@ void SystemOptions::Check() const {
   matcher.Check();
   depth_noise.Check();
   scale_anchor.Check();
+  static_instances.Check();
   relocaliser.Check();
   loop.Check();
   place_recognition.Check();
@@ -74,6 +75,9 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
                                                  noise, depth_is_sensor);
     tracker_->SetRelocalizer([this](Frame& frame) { return relocalizer_->Relocalize(frame); });
   }
+  if (options_.static_instances.enabled) {
+    static_gate_.emplace(options_.static_instances, camera_, pyramid_);
+  }
   mapper_->SetKeyFrameSink([this](KeyFrame* keyframe) { OnKeyFrameMapped(keyframe); });
   mapper_->SetKeyFrameCulledCallback([this](KeyFrame* keyframe) {
     if (database_) database_->Erase(keyframe);
@@ -102,14 +106,21 @@ void SlamSystem::OnKeyFrameMapped(KeyFrame* keyframe) {
 
 TrackingResult SlamSystem::Track(const frontend::FeatureFrame& frame) {
   std::shared_ptr<const FeatureSet> features;
+  std::vector<int> released;  // held keypoints of static instances, appended to the features
   if (frame.ok()) {
-    features = FeatureSet::FromFeatureFrame(frame, camera_, pyramid_.num_levels, options_.grid_cell_px);
+    if (static_gate_) released = static_gate_->Admit(frame.held);
+    features = released.empty() ? FeatureSet::FromFeatureFrame(frame, camera_, pyramid_.num_levels,
+                                                               options_.grid_cell_px)
+                                : FeatureSet::FromFeatureFrame(
+                                      StaticInstanceGate::WithReleased(frame, released), camera_,
+                                      pyramid_.num_levels, options_.grid_cell_px);
   } else {
     spdlog::warn("frame {}: {}; counted as lost", frame.index, frame.error);
     features = std::make_shared<FeatureSet>();
   }
   TrackingResult result =
       tracker_->Track(features, frame.index, frame.timestamp, !options_.threaded || mapper_->Idle());
+  if (static_gate_ && frame.ok()) UpdateStaticInstances(frame, released, &result);
   if (result.new_keyframe != nullptr && !options_.localization_only) {
     if (options_.threaded) {
       mapper_->Enqueue(result.new_keyframe);
@@ -118,6 +129,24 @@ TrackingResult SlamSystem::Track(const frontend::FeatureFrame& frame) {
     }
   }
   return result;
+}
+
+void SlamSystem::UpdateStaticInstances(const frontend::FeatureFrame& frame,
+                                       const std::vector<int>& released, TrackingResult* result) {
+  std::lock_guard lock(map_->mutex());
+  // The released keypoints follow the frame's own in the tracked frame.
+  const Frame& tracked = tracker_->last_frame();
+  std::vector<MapPoint*> points(released.size(), nullptr);
+  for (std::size_t r = 0; r < released.size(); ++r) {
+    const std::size_t i = frame.size() + r;
+    if (i < tracked.map_points.size()) points[r] = tracked.map_points[i];
+  }
+  const StaticInstanceVerdicts verdicts =
+      static_gate_->Update(frame.held, result->T_world_cam, result->depth_scale, points,
+                           options_.localization_only ? nullptr : map_.get());
+  result->kept_static_instance = static_cast<int>(released.size());
+  result->kept_instance_keypoints = released;
+  result->culled_instance_points = verdicts.culled_points;
 }
 
 void SlamSystem::Finish() {

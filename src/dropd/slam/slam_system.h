@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "dropd/core/pinhole_camera.h"
@@ -79,6 +80,9 @@ class SlamSystem {
 
  private:
   void OnKeyFrameMapped(KeyFrame* keyframe);
+  // After tracking: the static-instance verdicts of the frame, with the tracked pose.
+  void UpdateStaticInstances(const frontend::FeatureFrame& frame, const std::vector<int>& released,
+                             TrackingResult* result);
   int MainComponent() const;  // requires the map lock
   void AnchorScale();         // requires the map lock
 
@@ -94,6 +98,7 @@ class SlamSystem {
   std::unique_ptr<LocalMapper> mapper_;
   std::unique_ptr<LoopCloser> loop_closer_;
   std::unique_ptr<Relocalizer> relocalizer_;
+  std::optional<StaticInstanceGate> static_gate_;  // slam.static_instances.enabled
   std::function<void(KeyFrame*)> consumer_;
   bool finished_ = false;
   double scale_correction_ = 1.0;

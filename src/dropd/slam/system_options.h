@@ -8,10 +8,11 @@
 #include "dropd/slam/local_mapper_options.h"
 #include "dropd/slam/loop_closer_options.h"
 #include "dropd/slam/map_scale_anchor.h"
-#include "dropd/slam/relocalizer.h"
-#include "dropd/slam/vocabulary_cache.h"
 #include "dropd/slam/matcher_options.h"
+#include "dropd/slam/relocalizer.h"
+#include "dropd/slam/static_instance_gate.h"
 #include "dropd/slam/tracker_options.h"
+#include "dropd/slam/vocabulary_cache.h"
 
 namespace dropd::slam {
 
@@ -27,6 +28,9 @@ struct SystemOptions {
   LocalMapperOptions mapping;
   MatcherOptions matcher;
   DepthNoiseOptions depth_noise;
+  // Detected instances measured static keep their features (static_instance_gate.h); the front
+  // end holds the masked keypoints back when this is enabled.
+  StaticInstanceOptions static_instances;
   // When the run finishes, rescale a predicted-depth map to the network's median scale.
   ScaleAnchorOptions scale_anchor;
 

@@ -33,6 +33,12 @@ struct TrackingResult {
   int dropped_geometry = 0;
   int culled_dynamic_points = 0;
   std::vector<bool> dropped_by_geometry;  // per keypoint of the frame; empty when none was
+  // Static-instance check (slam.static_instances): held keypoints of instances measured static
+  // that tracking used (indices into FeatureFrame::held, ascending), and the map points culled
+  // because a released instance started to move.
+  int kept_static_instance = 0;
+  std::vector<int> kept_instance_keypoints;
+  int culled_instance_points = 0;
 
   bool tracked() const { return state == TrackingState::kOk || state == TrackingState::kWeak; }
 };

@@ -68,6 +68,10 @@ void ReadKeypoints(const YamlReader& y, RunConfig* c) {
   y.Read("keypoints.keynet.border_px", &k.keynet.border_px);
   y.Read("keypoints.keynet.score_threshold", &k.keynet.score_threshold);
   y.Read("keypoints.keynet.winograd", &k.keynet.winograd);
+  y.Read("keypoints.keynet.score_scale", &k.keynet.score_scale);
+  y.Read("keypoints.keynet.refine_radius_px", &k.keynet.refinement.search_radius_px);
+  y.Read("keypoints.keynet.refine_method", &k.keynet.refinement.method);
+  y.Read("keypoints.keynet.refine_block_radius_px", &k.keynet.refinement.block_radius_px);
   y.Read("keypoints.orb.num_levels", &k.orb.num_levels);
   y.Read("keypoints.orb.scale_factor", &k.orb.scale_factor);
   y.Read("keypoints.orb.fast_threshold", &k.orb.fast_threshold);

@@ -114,11 +114,14 @@ nlohmann::json RunConfigToJson(const RunConfig& c) {
                {"depth_priors", s.mapping.ba.use_depth_priors},
                {"sensor_depth_sigma", {s.depth_noise.sensor_min_sigma, s.depth_noise.sensor_quadratic}},
                {"predicted_depth_sigma", {s.depth_noise.predicted_min_sigma, s.depth_noise.predicted_relative}},
+               {"predicted_depth_sigma_from_model", s.depth_noise.predicted_relative_from_model},
                {"depth_weighting", slam::DepthWeightingName(s.depth_noise.weighting)},
                {"depth_loss", slam::DepthPriorLossName(s.depth_noise.loss)},
                {"depth_cauchy_scale", s.depth_noise.cauchy_scale},
                {"predicted_depth_correlation", s.depth_noise.predicted_correlation},
-               {"depth_reliability", s.tracking.depth_reliability.enabled}};
+               {"depth_reliability", s.tracking.depth_reliability.enabled},
+               {"motion_check", s.tracking.motion_check.enabled},
+               {"static_instances", s.static_instances.enabled}};
   j["eval"] = {{"max_difference", c.eval.max_difference}, {"offset", c.eval.offset}};
   return j;
 }

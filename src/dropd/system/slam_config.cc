@@ -101,7 +101,11 @@ void ReadDepthNoise(const YamlReader& y, slam::DepthNoiseOptions* n,
   const std::string p = "slam.depth_noise.";
   y.Read(p + "sensor_quadratic", &n->sensor_quadratic);
   y.Read(p + "sensor_min_sigma", &n->sensor_min_sigma);
-  y.Read(p + "predicted_relative", &n->predicted_relative);
+  // An explicit width replaces the one the depth model declares.
+  if (y.Read(p + "predicted_relative", &n->predicted_relative)) {
+    n->predicted_relative_from_model = false;
+  }
+  y.Read(p + "predicted_relative_from_model", &n->predicted_relative_from_model);
   y.Read(p + "predicted_min_sigma", &n->predicted_min_sigma);
   if (y.Read(p + "weighting", &name)) n->weighting = slam::ParseDepthWeighting(name);
   y.Read(p + "orbslam_bf", &n->orbslam_bf);
@@ -151,6 +155,21 @@ void ReadMotionCheck(const YamlReader& y, slam::MotionConsistencyOptions* m) {
   y.Read(p + "init.cell_score_cap", &m->init.cell_score_cap);
   y.Read(p + "init.min_static_support", &m->init.min_static_support);
   y.Read(p + "init.rival_ratio", &m->init.rival_ratio);
+}
+
+void ReadStaticInstances(const YamlReader& y, slam::StaticInstanceOptions* s) {
+  const std::string p = "slam.static_instances.";
+  y.Read(p + "enabled", &s->enabled);
+  y.Read(p + "match_radius_px", &s->match_radius_px);
+  y.Read(p + "max_hamming", &s->max_hamming);
+  y.Read(p + "window_frames", &s->window_frames);
+  y.Read(p + "min_track_frames", &s->min_track_frames);
+  y.Read(p + "consistent_px", &s->consistent_px);
+  y.Read(p + "depth_ratio", &s->depth_ratio);
+  y.Read(p + "min_votes", &s->min_votes);
+  y.Read(p + "min_static_share", &s->min_static_share);
+  y.Read(p + "min_static_frames", &s->min_static_frames);
+  y.Read(p + "release_margin", &s->release_margin);
 }
 
 void ReadFrameRefinement(const YamlReader& y, slam::FrameRefinementOptions* f) {
@@ -228,6 +247,7 @@ void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options) {
   ReadDepthNoise(yaml, &options->depth_noise, &options->tracking.depth_reliability);
   ReadPlaceRecognition(yaml, options);
   ReadMotionCheck(yaml, &options->tracking.motion_check);
+  ReadStaticInstances(yaml, &options->static_instances);
   ReadFrameRefinement(yaml, &options->tracking.frame_refinement);
   ReadScaleAnchor(yaml, &options->scale_anchor);
   yaml.Read("slam.tracking.new_map_after_lost_frames", &options->tracking.new_map_after_lost_frames);

@@ -41,6 +41,16 @@ std::unique_ptr<perception::InstanceSegmenter> MakeMasks(const RunConfig& config
   return perception::MakeSegmenter(config.segmentation);
 }
 
+// The depth priors are as wide as the network's declared error unless the config sets a width.
+void TakeDeclaredDepthSigma(const perception::DepthEstimator& depth,
+                            slam::DepthNoiseOptions* noise) {
+  const std::optional<double> declared = depth.RelativeSigma();
+  if (depth.IsSensor() || !noise->predicted_relative_from_model || !declared) return;
+  spdlog::info("depth priors: sigma {:.0f} % of depth, as {} declares", 100.0 * *declared,
+               depth.Name());
+  noise->predicted_relative = *declared;
+}
+
 // The back end must interpret keypoint octaves with the detector's pyramid.
 void MatchPyramid(const perception::KeypointOptions& keypoints, slam::SystemOptions* slam) {
   const bool keynet = keypoints.detector == "keynet";
@@ -62,6 +72,7 @@ TrackingPipeline::TrackingPipeline(const RunConfig& config, const PinholeCamera&
   auto depth = MakeDepth(config);
   depth_name_ = depth->Name();
   depth_is_sensor_ = depth->IsSensor();
+  TakeDeclaredDepthSigma(*depth, &slam_options_.depth_noise);
   depth_reads_input_ = depth_is_sensor_ || IsSimulatedDepth(config.depth.model);
   if (depth_is_sensor_ && !input.has_depth) {
     throw ConfigError("depth.model", "'" + depth_name_ +
@@ -81,6 +92,8 @@ TrackingPipeline::TrackingPipeline(const RunConfig& config, const PinholeCamera&
   frontend::Frontend::Options frontend_options = config.frontend;
   frontend_options.feature_budget = config.keypoints.budget;
   frontend_options.descriptor = config.keypoints.descriptor;
+  // The static-instance check needs the keypoints the class masks drop.
+  frontend_options.hold_masked_keypoints = config.slam.static_instances.enabled;
   frontend_ =
       std::make_unique<frontend::Frontend>(camera_, std::move(depth), std::move(detector),
                                            std::move(segmenter), config.masking, frontend_options);
