@@ -47,6 +47,8 @@ segmentation:
   class_agnostic_nms: true
   box_units: pixels
   min_area_fraction: 0.01
+keypoints:
+  keynet: {score_scale: 1.44, refine_radius_px: 2, refine_method: shi_tomasi, refine_block_radius_px: 2}
 depth_error:
   scale_cv: 0.2
 )");
@@ -59,6 +61,10 @@ depth_error:
   EXPECT_TRUE(c.segmentation.yolo.class_agnostic_nms);
   EXPECT_EQ(c.segmentation.yolo.box_units, "pixels");
   EXPECT_DOUBLE_EQ(c.segmentation.selfie.min_area_fraction, 0.01);
+  EXPECT_DOUBLE_EQ(c.keypoints.keynet.score_scale, 1.44);
+  EXPECT_EQ(c.keypoints.keynet.refinement.search_radius_px, 2);
+  EXPECT_EQ(c.keypoints.keynet.refinement.method, "shi_tomasi");
+  EXPECT_EQ(c.keypoints.keynet.refinement.block_radius_px, 2);
   EXPECT_NE(c.depth_error_overrides, nullptr);
 }
 
