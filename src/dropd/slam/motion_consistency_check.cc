@@ -259,7 +259,7 @@ bool MotionConsistencyCheck::Prefilter(Frame* frame) const {
         "away), {}",
         frame->id, matches.size(), support, Score(*frame, matches, T),
         Score(*frame, matches, frame->T_cam_world),
-        (T.Inverse().translation() - frame->T_cam_world.Inverse().translation()).norm(),
+        T.Inverse().DistanceTo(frame->T_cam_world.Inverse()),  // between the camera centres
         unambiguous ? "unambiguous" : "ambiguous");
   }
   if (support < options_.min_static_support || !unambiguous) return false;
