@@ -47,9 +47,9 @@ FrameLog Track(Pipeline& pipeline, const Processed& item, const RunHooks& hooks)
   log.depth_sigma_factor = result.depth_sigma_factor;
   log.dropped_geometry = result.dropped_geometry;
   log.culled_dynamic_points = result.culled_dynamic_points;
-  log.kept_static_instance = result.kept_static_instance;
+  log.kept_static_instance = result.kept_static_instance();
   log.culled_instance_points = result.culled_instance_points;
-  log.removed_dynamic -= result.kept_static_instance;
+  log.removed_dynamic -= result.kept_static_instance();
   if (hooks.inspect) hooks.inspect(item.features, item.input, result);
   log.timings_ms["tracking"] = result.tracking_ms;
   return log;

@@ -16,6 +16,16 @@ namespace {
 // Bounds of the carried-mask options: beyond them a mask would be stale or cover the image.
 constexpr int kMaxSegmentationEvery = 1000;
 constexpr int kMaxMaskGrowthPx = 200;
+
+// The descriptor rows of the keypoints `rows`, in that order.
+cv::Mat GatherDescriptors(const cv::Mat& descriptors, const std::vector<int>& rows) {
+  cv::Mat out(static_cast<int>(rows.size()), perception::OrbDescriptorExtractor::kDescriptorBytes,
+              CV_8UC1);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    descriptors.row(rows[r]).copyTo(out.row(static_cast<int>(r)));
+  }
+  return out;
+}
 }  // namespace
 
 struct Frontend::ModuleOutputs {
@@ -175,17 +185,9 @@ void Frontend::Fuse(ModuleOutputs&& m, FeatureFrame* out) const {
   }
   if (!out->held.empty()) {
     out->held.instance_classes = m.labels.classes;
-    cv::Mat held_descriptors(static_cast<int>(out->held.size()),
-                             perception::OrbDescriptorExtractor::kDescriptorBytes, CV_8UC1);
-    for (int r = 0; r < held_descriptors.rows; ++r) {
-      m.descriptors.row(held_rows[r]).copyTo(held_descriptors.row(r));
-    }
-    out->held.descriptors = held_descriptors;
+    out->held.descriptors = GatherDescriptors(m.descriptors, held_rows);
   }
-  out->descriptors.create(static_cast<int>(rows.size()),
-                          perception::OrbDescriptorExtractor::kDescriptorBytes, CV_8UC1);
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    m.descriptors.row(rows[r]).copyTo(out->descriptors.row(static_cast<int>(r)));
+  out->descriptors = GatherDescriptors(m.descriptors, rows);
   if (options_.keep_depth_map) out->depth_map = std::move(m.depth);
   out->dynamic_mask = std::move(m.mask);
 }

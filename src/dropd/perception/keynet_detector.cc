@@ -135,17 +135,21 @@ void KeyNetDetector::IndependentLevels(const LevelVisitor& visit) const {
   }
 }
 
+void KeyNetDetector::FloatBase(const cv::Mat& gray, double scale, cv::Mat* resized, cv::Mat* out) {
+  if (scale == 1.0) {
+    gray.convertTo(*out, CV_32F, 1.0 / 255.0);
+    return;
+  }
+  cv::resize(gray, *resized, LevelSize(gray.size(), scale), 0.0, 0.0, cv::INTER_AREA);
+  resized->convertTo(*out, CV_32F, 1.0 / 255.0);
+}
+
 void KeyNetDetector::ForEachLevel(const cv::Mat& gray, const LevelVisitor& visit) const {
   if (gray.empty() || gray.type() != CV_8UC1) {
     throw InputError("", "Key.Net detection needs a non-empty CV_8UC1 image");
   }
   if (chain_.empty()) chain_.emplace_back();
-  if (network_scale() == 1.0) {
-    gray.convertTo(chain_[0], CV_32F, 1.0 / 255.0);
-  } else {
-    cv::resize(gray, base_, LevelSize(gray.size(), network_scale()), 0.0, 0.0, cv::INTER_AREA);
-    base_.convertTo(chain_[0], CV_32F, 1.0 / 255.0);
-  }
+  FloatBase(gray, network_scale(), &base_, &chain_[0]);
   if (chain_step_ > 0) {
     SharedLevels(visit);
   } else {
@@ -223,13 +227,7 @@ std::vector<cv::KeyPoint> KeyNetDetector::Detect(const cv::Mat& gray, int budget
 
 void KeyNetDetector::FineLevels(const cv::Mat& gray, std::size_t count) const {
   fine_levels_.resize(count);
-  if (options_.base_scale == 1.0) {
-    gray.convertTo(fine_levels_[0], CV_32F, 1.0 / 255.0);
-  } else {
-    cv::resize(gray, fine_base_, LevelSize(gray.size(), options_.base_scale), 0.0, 0.0,
-               cv::INTER_AREA);
-    fine_base_.convertTo(fine_levels_[0], CV_32F, 1.0 / 255.0);
-  }
+  FloatBase(gray, options_.base_scale, &fine_base_, &fine_levels_[0]);
   for (std::size_t k = 1; k < count; ++k) {
     KeyNetModel::PyrDown(fine_levels_[k - 1], &fine_levels_[k], &workspace_.blurred,
                          options_.scale_factor);

@@ -100,6 +100,8 @@ class KeyNetDetector : public KeypointDetector {
   bool LevelUsable(cv::Size size) const;
   std::vector<cv::KeyPoint> Candidates(const cv::Mat& score, int level, double scale,
                                        cv::Size full_size) const;
+  // `gray` as CV_32FC1 in [0, 1], downscaled by `scale` (area averaging, through `resized`).
+  static void FloatBase(const cv::Mat& gray, double scale, cv::Mat* resized, cv::Mat* out);
   // score_scale > 1: fills fine_levels_ with the first `count` full-resolution level images
   // (CV_32FC1), level 0 at base_scale.
   void FineLevels(const cv::Mat& gray, std::size_t count) const;

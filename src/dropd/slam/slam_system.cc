@@ -144,7 +144,6 @@ void SlamSystem::UpdateStaticInstances(const frontend::FeatureFrame& frame,
   const StaticInstanceVerdicts verdicts =
       static_gate_->Update(frame.held, result->T_world_cam, result->depth_scale, points,
                            options_.localization_only ? nullptr : map_.get());
-  result->kept_static_instance = static_cast<int>(released.size());
   result->kept_instance_keypoints = released;
   result->culled_instance_points = verdicts.culled_points;
 }

@@ -36,11 +36,11 @@ struct TrackingResult {
   // Static-instance check (slam.static_instances): held keypoints of instances measured static
   // that tracking used (indices into FeatureFrame::held, ascending), and the map points culled
   // because a released instance started to move.
-  int kept_static_instance = 0;
   std::vector<int> kept_instance_keypoints;
   int culled_instance_points = 0;
 
   bool tracked() const { return state == TrackingState::kOk || state == TrackingState::kWeak; }
+  int kept_static_instance() const { return static_cast<int>(kept_instance_keypoints.size()); }
 };
 
 }  // namespace dropd::slam
