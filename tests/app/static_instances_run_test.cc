@@ -84,6 +84,8 @@ TEST(StaticInstancesRunTest, StandingPeopleKeepTheirFeaturesAndTheRunStaysAsAccu
   // both far below the path.
   EXPECT_LT(on.ate, 1.1 * off.ate);
   EXPECT_LT(on.ate, 0.01 * path);
+  EXPECT_GT(dropd::testing::FrozenCameraAte(sequence / "groundtruth.txt"), 0.01 * path)
+      << "a frozen camera must fail the bound";
 }
 
 TEST(StaticInstancesRunTest, WalkersKeepNothingWhereAnUncheckedGateKeepsThem) {
