@@ -108,6 +108,26 @@ slam:
   }
 }
 
+TEST(ConfigsTest, CommandLineDepthPriorStandsInForTheFilesPresetNotForItsKeys) {
+  // The file names a preset and widens the priors; --depth-prior fixed replaces the preset, and
+  // the file's explicit width still wins over the preset's, as it does over the file's own.
+  const auto path = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "prior.yaml", R"(
+slam:
+  depth_prior: doubt
+  depth_noise: {predicted_relative: 0.2}
+)");
+  const RunConfig from_file = LoadRunConfig(path.string());
+  EXPECT_EQ(from_file.slam.depth_noise.loss, slam::DepthPriorLoss::kSplitCauchy);
+  EXPECT_DOUBLE_EQ(from_file.slam.depth_noise.predicted_relative, 0.2);
+  const RunConfig fixed = LoadRunConfig(path.string(), "fixed");
+  EXPECT_EQ(fixed.slam.depth_noise.loss, slam::DepthPriorLoss::kJointHuber);
+  EXPECT_FALSE(fixed.slam.tracking.depth_reliability.enabled);
+  EXPECT_DOUBLE_EQ(fixed.slam.depth_noise.predicted_relative, 0.2);
+  const RunConfig fixed_defaults = LoadRunConfig("", "orbslam3");
+  EXPECT_EQ(fixed_defaults.slam.depth_noise.weighting, slam::DepthWeighting::kOrbSlam3);
+  EXPECT_THROW(LoadRunConfig(path.string(), "median"), ConfigError);
+}
+
 TEST(ConfigsTest, StaticInstanceKeysReachTheGateAndBadValuesNameTheKey) {
   const RunConfig defaults = LoadRunConfig("");
   EXPECT_TRUE(defaults.slam.static_instances.enabled);  // measured default (docs/results.md)

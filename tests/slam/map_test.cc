@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "dropd/core/so3.h"
 #include "dropd/slam/map.h"
 
@@ -37,6 +39,32 @@ class MapTest : public ::testing::Test {
   }
   Map map_;
 };
+
+TEST_F(MapTest, MaxParallaxSineIsTheWidestAngleFromTheReferenceRay) {
+  // A point 2 m in front of the reference camera; observers shifted sideways by 0.2 m and 1 m.
+  KeyFrame* reference = AddKeyFrame(4);
+  KeyFrame* near_view = AddKeyFrame(4, Rigid3d(Quatd::Identity(), Vec3d(-0.2, 0, 0)));
+  KeyFrame* wide_view = AddKeyFrame(4, Rigid3d(Quatd::Identity(), Vec3d(-1.0, 0, 0)));
+  MapPoint* alone = Observe({{reference, 0}});
+  EXPECT_DOUBLE_EQ(alone->MaxParallaxSine(), 0.0);  // one view: nothing triangulates it
+  MapPoint* narrow = Observe({{reference, 1}, {near_view, 1}});
+  EXPECT_NEAR(narrow->MaxParallaxSine(), 0.2 / std::hypot(0.2, 2.0), 1e-12);
+  MapPoint* wide = Observe({{reference, 2}, {near_view, 2}, {wide_view, 2}});
+  EXPECT_NEAR(wide->MaxParallaxSine(), 1.0 / std::hypot(1.0, 2.0), 1e-12);
+}
+
+TEST_F(MapTest, CullMapPointDetachesThePointEverywhere) {
+  KeyFrame* a = AddKeyFrame(4);
+  KeyFrame* b = AddKeyFrame(4);
+  MapPoint* culled = Observe({{a, 0}, {b, 1}});
+  MapPoint* kept = Observe({{a, 2}, {b, 3}});
+  map_.CullMapPoint(culled);
+  EXPECT_TRUE(culled->IsBad());
+  EXPECT_EQ(a->map_point(0), nullptr);
+  EXPECT_EQ(b->map_point(1), nullptr);
+  EXPECT_EQ(map_.MapPoints(), (std::vector<MapPoint*>{kept}));
+  EXPECT_EQ(a->map_point(2), kept);
+}
 
 TEST_F(MapTest, CovisibilityWeightsCountSharedPoints) {
   KeyFrame* a = AddKeyFrame(40);

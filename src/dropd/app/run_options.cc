@@ -41,7 +41,7 @@ void AddRunFlags(CLI::App* cmd, RunFlags* f) {
 }
 
 RunConfig ResolveRunConfig(const RunFlags& f) {
-  RunConfig c = LoadRunConfig(f.config);
+  RunConfig c = LoadRunConfig(f.config, f.depth_prior);
   if (!f.dataset.empty()) c.dataset = f.dataset;
   if (f.depth) c.depth.model = *f.depth;
   if (f.keypoints) c.keypoints.detector = *f.keypoints;
@@ -52,9 +52,6 @@ RunConfig ResolveRunConfig(const RunFlags& f) {
   }
   if (f.camera) c.camera = CameraPreset(*f.camera);
   if (f.depth_scale) c.slam.tracking.depth_scale.mode = slam::ParseDepthScaleMode(*f.depth_scale);
-  if (f.depth_prior) {
-    slam::ApplyDepthPriorPreset(*f.depth_prior, &c.slam.depth_noise, &c.slam.tracking.depth_reliability);
-  }
   if (f.global_scale) c.slam.tracking.depth_scale.global_factor = *f.global_scale;
   if (f.d_max) {
     perception::DepthRangeOptions range = c.depth.range.value_or(perception::DepthRangeOptions{});

@@ -31,6 +31,13 @@ class DepthEstimator {
   // more than 2x here (FastDepth vs Depth Anything V2), and a prior narrower than the real error
   // holds the map in the network's shape while a wider one throws information away.
   virtual std::optional<double> RelativeSigma() const { return std::nullopt; }
+
+ protected:
+  // An options field's declared sigma: 0 (or less) stands for "not declared".
+  static std::optional<double> DeclaredSigma(double relative_sigma) {
+    if (relative_sigma > 0.0) return relative_sigma;
+    return std::nullopt;
+  }
 };
 
 }  // namespace dropd::perception

@@ -60,8 +60,7 @@ class NetworkDepthEstimator : public DepthEstimator {
   cv::Mat Estimate(const io::InputFrame& frame) override;
   std::string Name() const override { return options_.name; }
   std::optional<double> RelativeSigma() const override {
-    if (options_.relative_sigma > 0.0) return options_.relative_sigma;
-    return std::nullopt;
+    return DeclaredSigma(options_.relative_sigma);
   }
 
   // The network input resolution used for an image of `image_size`.

@@ -28,8 +28,7 @@ class SimulatedDepthEstimator : public perception::DepthEstimator {
   std::string Name() const override { return name_; }
   bool IsSensor() const override { return model_.options().sensor; }
   std::optional<double> RelativeSigma() const override {
-    if (model_.options().relative_sigma > 0.0) return model_.options().relative_sigma;
-    return std::nullopt;
+    return DeclaredSigma(model_.options().relative_sigma);
   }
 
   const DepthErrorModel& model() const { return model_; }

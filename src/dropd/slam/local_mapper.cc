@@ -108,8 +108,7 @@ void LocalMapper::CullRecentPoints(KeyFrame* keyframe) {
     } else if (mp->FoundRatio() < options_.cull_min_found_ratio ||
                (age >= static_cast<std::size_t>(options_.cull_keyframe_span) &&
                 mp->ObservationScore() <= options_.cull_min_observation_score)) {
-      mp->SetBad();
-      map_->EraseMapPoint(mp);
+      map_->CullMapPoint(mp);
       erase = true;
       ++culled;
     } else if (age > static_cast<std::size_t>(options_.cull_keyframe_span)) {

@@ -59,6 +59,11 @@ void Map::EraseKeyFrame(KeyFrame* keyframe) { keyframes_.erase(keyframe); }
 
 void Map::EraseMapPoint(MapPoint* point) { points_.erase(point); }
 
+void Map::CullMapPoint(MapPoint* point) {
+  point->SetBad();
+  EraseMapPoint(point);
+}
+
 std::vector<KeyFrame*> Map::KeyFrames() const {
   std::vector<KeyFrame*> out(keyframes_.begin(), keyframes_.end());
   std::sort(out.begin(), out.end(), [](auto* a, auto* b) { return a->id() < b->id(); });

@@ -47,6 +47,9 @@ class Map {
   // Removes bad objects from the live sets (they stay allocated).
   void EraseKeyFrame(KeyFrame* keyframe);
   void EraseMapPoint(MapPoint* point);
+  // Marks the point bad (detaching it from its keyframes) and takes it out of the map: what
+  // culling, the motion check and the static-instance gate all do to a point they reject.
+  void CullMapPoint(MapPoint* point);
 
   std::vector<KeyFrame*> KeyFrames() const;  // live keyframes sorted by id
   std::vector<MapPoint*> MapPoints() const;  // good points sorted by id

@@ -29,6 +29,21 @@ int MapPoint::ObservationScore() const {
   return score;
 }
 
+double MapPoint::MaxParallaxSine() const {
+  if (reference_ == nullptr || reference_->IsBad()) return 0.0;
+  const Vec3d ray = position_ - reference_->camera_center();
+  if (!(ray.norm() > 0.0)) return 0.0;
+  const Vec3d dir = ray.normalized();
+  double max_sin = 0.0;
+  for (const auto& [keyframe, index] : observations_) {
+    if (keyframe == reference_ || keyframe->IsBad()) continue;
+    const Vec3d other = position_ - keyframe->camera_center();
+    if (!(other.norm() > 0.0)) continue;
+    max_sin = std::max(max_sin, dir.cross(other.normalized()).norm());
+  }
+  return max_sin;
+}
+
 bool MapPoint::IsObservedBy(const KeyFrame* keyframe) const {
   return observations_.count(const_cast<KeyFrame*>(keyframe)) > 0;
 }

@@ -46,6 +46,10 @@ class MapPoint {
   // Observations weighted like ORB-SLAM's stereo/RGB-D count: one with measured depth counts 2,
   // because depth alone already fixes the point.
   int ObservationScore() const;
+  // Sine of the widest angle between the reference keyframe's ray to the point and another
+  // observer's: 0 for a point only one keyframe sees (its depth is then the network's prior alone),
+  // and the denominator of its triangulation uncertainty, distance x pixel sigma / (f x sine).
+  double MaxParallaxSine() const;
   bool IsObservedBy(const KeyFrame* keyframe) const;
   int IndexIn(const KeyFrame* keyframe) const;
 

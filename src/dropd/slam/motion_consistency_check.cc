@@ -212,8 +212,7 @@ int MotionConsistencyCheck::UpdateStrikes(const std::vector<Match>& matches,
     verified_.erase(mp->id());
     if (++strikes_[mp] < options_.cull_strikes) continue;
     strikes_.erase(mp);
-    mp->SetBad();
-    map->EraseMapPoint(mp);
+    map->CullMapPoint(mp);
     ++culled;
   }
   return culled;

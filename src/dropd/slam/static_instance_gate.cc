@@ -143,8 +143,7 @@ int StaticInstanceGate::Cull(int identity, Map* map) {
   int culled = 0;
   for (MapPoint* mp : it->second) {
     if (map == nullptr || mp->IsBad()) continue;
-    mp->SetBad();
-    map->EraseMapPoint(mp);
+    map->CullMapPoint(mp);
     ++culled;
   }
   points_.erase(it);

@@ -47,12 +47,7 @@ double Tracker::PointPixelVariance(const MapPoint& mp, const Frame& frame) const
   // keyframes see it with parallax: distance x (pixel sigma / f) / sin(widest parallax).
   const double depth = (ref->T_cam_world() * mp.position()).z();
   double sigma = depth > 0.0 ? depth_noise_.Sigma(depth, depth_is_sensor_) : distance;
-  double max_sin = 0.0;
-  for (const auto& [kf, idx] : mp.observations()) {
-    if (kf == ref || kf->IsBad()) continue;
-    max_sin =
-        std::max(max_sin, dir.cross((mp.position() - kf->camera_center()).normalized()).norm());
-  }
+  const double max_sin = mp.MaxParallaxSine();
   if (max_sin > 0.0) sigma = std::min(sigma, distance / (camera_.fx() * max_sin));
   const Vec3d p = frame.T_cam_world * mp.position();
   if (p.z() <= 0.0) return 0.0;

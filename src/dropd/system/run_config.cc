@@ -9,6 +9,7 @@
 #include "dropd/system/slam_config.h"
 #include "dropd/io/camera_config.h"
 #include "dropd/sim/depth_error_model.h"
+#include "dropd/slam/depth_prior_preset.h"
 #include "dropd/slam/depth_scale_estimator.h"
 
 namespace dropd {
@@ -49,16 +50,23 @@ bool HasKeyUnder(const YamlReader& yaml, const std::string& prefix) {
 }
 }  // namespace
 
-RunConfig LoadRunConfig(const std::string& path) {
+RunConfig LoadRunConfig(const std::string& path,
+                        const std::optional<std::string>& depth_prior_preset) {
   RunConfig config;
-  if (path.empty()) return config;
+  if (path.empty()) {
+    if (depth_prior_preset) {
+      slam::ApplyDepthPriorPreset(*depth_prior_preset, &config.slam.depth_noise,
+                                  &config.slam.tracking.depth_reliability);
+    }
+    return config;
+  }
   const YamlReader yaml = YamlReader::FromFile(path);
   config.source_file = path;
   ReadRunBlock(yaml, &config);
   config.sequence = io::ReadSequenceOptions(yaml, "dataset");
   config.camera = io::ReadCameraBlock(yaml, "camera");
   ReadPerceptionOptions(yaml, &config);
-  ReadSlamOptions(yaml, &config.slam);
+  ReadSlamOptions(yaml, &config.slam, depth_prior_preset);
   config.eval = eval::ReadAteOptions(yaml, "eval");
   if (HasKeyUnder(yaml, kDepthErrorPrefix)) {
     // Validated (and marked as read) now against the file's preset; applied in the Pipeline.

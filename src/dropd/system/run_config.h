@@ -60,8 +60,10 @@ struct RunConfig {
 };
 
 // Defaults, then the YAML file (if `path` is non-empty). ConfigError / InputError for bad input,
-// including keys that no component reads.
-RunConfig LoadRunConfig(const std::string& path);
+// including keys that no component reads. `depth_prior_preset` (--depth-prior) stands in for the
+// file's slam.depth_prior: the preset first, the file's slam.depth_noise keys over it.
+RunConfig LoadRunConfig(const std::string& path,
+                        const std::optional<std::string>& depth_prior_preset = std::nullopt);
 
 // The effective values as JSON (stored in metrics.json and the report) and as log lines.
 nlohmann::json RunConfigToJson(const RunConfig& config);

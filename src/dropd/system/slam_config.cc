@@ -95,9 +95,10 @@ void ReadMatcher(const YamlReader& y, slam::MatcherOptions* m) {
 }
 
 void ReadDepthNoise(const YamlReader& y, slam::DepthNoiseOptions* n,
-                    slam::DepthReliabilityOptions* r) {
+                    slam::DepthReliabilityOptions* r, const std::optional<std::string>& preset) {
   std::string name;
-  if (y.Read("slam.depth_prior", &name)) slam::ApplyDepthPriorPreset(name, n, r);
+  if (y.Read("slam.depth_prior", &name) && !preset) slam::ApplyDepthPriorPreset(name, n, r);
+  if (preset) slam::ApplyDepthPriorPreset(*preset, n, r);
   const std::string p = "slam.depth_noise.";
   y.Read(p + "sensor_quadratic", &n->sensor_quadratic);
   y.Read(p + "sensor_min_sigma", &n->sensor_min_sigma);
@@ -231,7 +232,8 @@ void ReadPlaceRecognition(const YamlReader& y, slam::SystemOptions* s) {
 
 }  // namespace
 
-void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options) {
+void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options,
+                     const std::optional<std::string>& depth_prior_preset) {
   yaml.Read("slam.threaded", &options->threaded);
   int capacity = static_cast<int>(options->keyframe_queue_capacity);
   if (yaml.Read("slam.keyframe_queue_capacity", &capacity)) {
@@ -244,7 +246,8 @@ void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options) {
   ReadTracking(yaml, &options->tracking);
   ReadMapping(yaml, &options->mapping);
   ReadMatcher(yaml, &options->matcher);
-  ReadDepthNoise(yaml, &options->depth_noise, &options->tracking.depth_reliability);
+  ReadDepthNoise(yaml, &options->depth_noise, &options->tracking.depth_reliability,
+                 depth_prior_preset);
   ReadPlaceRecognition(yaml, options);
   ReadMotionCheck(yaml, &options->tracking.motion_check);
   ReadStaticInstances(yaml, &options->static_instances);
