@@ -19,3 +19,4 @@ segmentation:
 slam:
   depth_scale:
     mode: map_consistent
+    smoothing: 0.0           # each frame's own estimate, as measured for this file

@@ -25,3 +25,4 @@ masking:
 slam:
   depth_scale:
     mode: map_consistent     # keep the predicted depth's scale consistent with the map
+    smoothing: 0.0           # each frame's own estimate, as measured for this file

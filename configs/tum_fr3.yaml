@@ -20,3 +20,4 @@ masking:
 slam:
   depth_scale:
     mode: map_consistent
+    smoothing: 0.0           # each frame's own estimate, as measured for this file

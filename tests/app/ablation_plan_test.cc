@@ -85,6 +85,9 @@ TEST(AblationPlanTest, SettingsBecomeRunFlagsAndOverrides) {
   EXPECT_EQ(oracle.Overrides(), (std::map<std::string, std::string>{{"depth.scaling", "oracle"}}));
   const auto& clip = plan.settings[*RowNamed(plan, "fastdepth, d_max 7.5 m").setting];
   EXPECT_EQ(clip.RunArgs().back(), "7.5");
+  const std::vector<std::string> clip_args = clip.RunArgs();
+  EXPECT_NE(std::find(clip_args.begin(), clip_args.end(), "raw"), clip_args.end())
+      << "a raw row must ask for raw depth scale, not the default";
   EXPECT_EQ(clip.Slug(), "fastdepth_keynet_yolo_f1000_raw_dmax7.5");
   const auto jobs = app::AblationJobs(plan, "/d/xyz", 3, {"--sequential"}, "", "/out");
   EXPECT_EQ(jobs.size(), plan.settings.size() * 3);

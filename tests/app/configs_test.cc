@@ -108,6 +108,35 @@ slam:
   }
 }
 
+TEST(ConfigsTest, DepthScaleKeysReachTheTrackerAndShippedMapConsistentFilesKeepTheirSmoothing) {
+  const RunConfig defaults = LoadRunConfig("");
+  EXPECT_EQ(defaults.slam.tracking.depth_scale.mode, slam::DepthScaleMode::kAuto);
+  const auto path = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "scale.yaml", R"(
+slam:
+  depth_scale: {mode: auto, follow_after_travel: 2.0, smoothing: 0.5}
+)");
+  const slam::DepthScaleOptions s = LoadRunConfig(path.string()).slam.tracking.depth_scale;
+  EXPECT_DOUBLE_EQ(s.follow_after_travel, 2.0);
+  EXPECT_DOUBLE_EQ(s.smoothing, 0.5);
+  // Measured with each frame's own estimate before the default became 0.9.
+  for (const char* name : {"tum_fr1.yaml", "tum_fr2.yaml", "tum_fr3.yaml", "own_camera.yaml"}) {
+    const RunConfig c =
+        LoadRunConfig((std::filesystem::path(DROPD_SOURCE_DIR) / "configs" / name).string());
+    EXPECT_EQ(c.slam.tracking.depth_scale.mode, slam::DepthScaleMode::kMapConsistent) << name;
+    EXPECT_DOUBLE_EQ(c.slam.tracking.depth_scale.smoothing, 0.0) << name;
+  }
+  const auto bad = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "bad_scale.yaml", R"(
+slam:
+  depth_scale: {follow_after_travel: -1}
+)");
+  try {
+    LoadRunConfig(bad.string()).slam.tracking.Check();
+    FAIL() << "accepted a negative travel";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("follow_after_travel"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ConfigsTest, CommandLineDepthPriorStandsInForTheFilesPresetNotForItsKeys) {
   // The file names a preset and widens the priors; --depth-prior fixed replaces the preset, and
   // the file's explicit width still wins over the preset's, as it does over the file's own.

@@ -3,6 +3,7 @@ dropd_add_test_suite(dropd_slam_tests
     ba_residuals_test.cc
     binary_io_test.cc
     depth_reliability_estimator_test.cc
+    depth_scale_drift_test.cc
     depth_scale_estimator_test.cc
     dominant_motion_initializer_test.cc
     frame_refiner_test.cc

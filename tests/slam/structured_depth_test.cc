@@ -261,6 +261,9 @@ TEST(StructuredDepthTest, ScaleAnchorPutsTheMapAtTheNetworksScale) {
     options.loop.enabled = false;
     options.relocalisation = false;
     options.tracking.depth_scale.mode = DepthScaleMode::kMapConsistent;
+    // Each frame's own estimate: the map then keeps the first frames' scale (0.85), which is what
+    // the anchor must undo (with the default low-pass the map drifts half way back by itself).
+    options.tracking.depth_scale.smoothing = 0.0;
     options.scale_anchor.enabled = anchor;
     options.scale_anchor.min_keyframes = 5;  // this short world makes 6-9 keyframes
     SlamSystem system(options, world.camera(), /*depth_is_sensor=*/false, nullptr);

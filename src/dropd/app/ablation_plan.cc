@@ -236,6 +236,9 @@ std::vector<std::string> AblationSetting::RunArgs() const {
   if (scale == "global" || scale == "map_consistent") {
     args.insert(args.end(), {"--depth-scale", scale});
     if (global_factor) args.insert(args.end(), {"--global-scale", Num(*global_factor)});
+  } else {
+    // The paper's "raw" and per-frame rows use the depth as given, not DropD's default (auto).
+    args.insert(args.end(), {"--depth-scale", "raw"});
   }
   if (d_max) args.insert(args.end(), {"--d-max", Num(*d_max)});
   return args;

@@ -23,7 +23,7 @@ struct RunFlags {
   std::optional<std::string> masks;      // yolo | selfie | none | gt
   std::optional<int> features;
   std::optional<std::string> camera;     // preset name
-  std::optional<std::string> depth_scale;  // raw | global | map_consistent
+  std::optional<std::string> depth_scale;  // auto | raw | global | map_consistent
   std::optional<std::string> depth_prior;  // doubt | fixed | orbslam3 (slam.depth_prior)
   std::optional<double> global_scale;
   std::optional<double> d_max;

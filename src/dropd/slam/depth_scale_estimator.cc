@@ -11,7 +11,9 @@ DepthScaleMode ParseDepthScaleMode(const std::string& name) {
   if (name == "raw") return DepthScaleMode::kRaw;
   if (name == "global") return DepthScaleMode::kGlobal;
   if (name == "map_consistent") return DepthScaleMode::kMapConsistent;
-  throw ConfigError("slam.depth_scale.mode", "expected raw|global|map_consistent, got '" + name + "'");
+  if (name == "auto") return DepthScaleMode::kAuto;
+  throw ConfigError("slam.depth_scale.mode",
+                    "expected raw|global|map_consistent|auto, got '" + name + "'");
 }
 
 std::string DepthScaleModeName(DepthScaleMode mode) {
@@ -22,6 +24,8 @@ std::string DepthScaleModeName(DepthScaleMode mode) {
       return "global";
     case DepthScaleMode::kMapConsistent:
       return "map_consistent";
+    case DepthScaleMode::kAuto:
+      return "auto";
   }
   return "raw";
 }
@@ -34,6 +38,9 @@ void DepthScaleOptions::Check() const {
   if (!(mad_threshold > 0.0)) throw ConfigError("slam.depth_scale.mad_threshold", "must be positive");
   if (!(max_change > 0.0)) throw ConfigError("slam.depth_scale.max_change", "must be positive");
   if (!(smoothing >= 0.0 && smoothing < 1.0)) throw ConfigError("slam.depth_scale.smoothing", "must be in [0, 1)");
+  if (!(follow_after_travel >= 0.0) || !std::isfinite(follow_after_travel)) {
+    throw ConfigError("slam.depth_scale.follow_after_travel", "must be a finite number >= 0");
+  }
 }
 
 DepthScaleEstimator::DepthScaleEstimator(const DepthScaleOptions& options)
@@ -42,7 +49,9 @@ DepthScaleEstimator::DepthScaleEstimator(const DepthScaleOptions& options)
 
 std::optional<double> DepthScaleEstimator::Update(const std::vector<double>& map_depths,
                                                   const std::vector<double>& raw_depths) {
-  if (options_.mode != DepthScaleMode::kMapConsistent) return std::nullopt;
+  if (options_.mode != DepthScaleMode::kMapConsistent && options_.mode != DepthScaleMode::kAuto) {
+    return std::nullopt;
+  }
   std::vector<double> ratios;
   ratios.reserve(map_depths.size());
   for (std::size_t i = 0; i < map_depths.size() && i < raw_depths.size(); ++i) {

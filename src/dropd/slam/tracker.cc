@@ -187,6 +187,7 @@ bool Tracker::Initialize(Frame& frame) {
   }
   AdoptKeyFrame(frame, kf);
   local_keyframes_ = {kf};
+  StartTravel(frame);
   spdlog::info("map {} initialised at frame {} with {} points", component_, frame.id,
                map_->NumMapPoints());
   return true;

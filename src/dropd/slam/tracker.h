@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -79,6 +80,10 @@ class Tracker {
   // either changed.
   void UpdateDepth(Frame& frame);
   bool UpdateDepthScale(Frame& frame);
+  // Depth scale mode auto: whether the camera has gone far enough from the first keyframe for
+  // the map's scale to be followed (latched once true); StartTravel sets that origin.
+  bool FollowsMapScale(const Frame& frame);
+  void StartTravel(const Frame& frame);
   bool UpdateDepthReliability(const Frame& frame);
   void ApplyDepthScale(Frame& frame, double factor) const;
   void AssignDepthSigmas(Frame& frame) const;
@@ -127,6 +132,9 @@ class Tracker {
   std::optional<Rigid3d> velocity_;  // T_cur_last: last camera -> current camera
   KeyFrame* reference_keyframe_ = nullptr;
   KeyFrame* last_keyframe_ = nullptr;
+  std::optional<Vec3d> travel_origin_;  // first keyframe's camera centre (auto depth scale)
+  double travel_origin_depth_ = 0.0;    // and its median depth
+  bool following_map_scale_ = false;
   std::size_t last_keyframe_frame_ = 0;
   std::vector<KeyFrame*> local_keyframes_;
   std::vector<MapPoint*> local_points_;

@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <spdlog/spdlog.h>
+
+#include "dropd/core/statistics.h"
 #include "dropd/slam/keyframe.h"
 #include "dropd/slam/map_point.h"
 #include "dropd/slam/tracker.h"
@@ -55,8 +58,36 @@ double Tracker::PointPixelVariance(const MapPoint& mp, const Frame& frame) const
   return shift.squaredNorm();
 }
 
+bool Tracker::FollowsMapScale(const Frame& frame) {
+  if (following_map_scale_) return true;
+  if (depth_is_sensor_ || !travel_origin_ || !(travel_origin_depth_ > 0.0)) return false;
+  const double travel = (frame.T_cam_world.Inverse().translation() - *travel_origin_).norm();
+  if (travel < options_.depth_scale.follow_after_travel * travel_origin_depth_) return false;
+  following_map_scale_ = true;
+  spdlog::info(
+      "frame {}: the camera is {:.2f} m from the first keyframe ({:.1f} x its median depth): depth "
+      "scale follows the map from here",
+      frame.id, travel, travel / travel_origin_depth_);
+  return true;
+}
+
+void Tracker::StartTravel(const Frame& frame) {
+  std::vector<double> depths;
+  for (double d : frame.depths) {
+    if (d > 0.0) depths.push_back(d);
+  }
+  travel_origin_ = frame.T_cam_world.Inverse().translation();
+  travel_origin_depth_ = depths.empty() ? 0.0 : stats::Median(depths);
+  following_map_scale_ = false;
+}
+
 bool Tracker::UpdateDepthScale(Frame& frame) {
-  if (options_.depth_scale.mode != DepthScaleMode::kMapConsistent) return false;
+  const DepthScaleMode mode = options_.depth_scale.mode;
+  if (mode == DepthScaleMode::kAuto) {
+    if (!FollowsMapScale(frame)) return false;
+  } else if (mode != DepthScaleMode::kMapConsistent) {
+    return false;
+  }
   std::vector<double> map_depths;
   std::vector<double> raw_depths;
   for (std::size_t i = 0; i < frame.size(); ++i) {

@@ -46,6 +46,7 @@ void ReadTracking(const YamlReader& y, slam::TrackerOptions* t) {
   y.Read(d + "mad_threshold", &t->depth_scale.mad_threshold);
   y.Read(d + "max_change", &t->depth_scale.max_change);
   y.Read(d + "smoothing", &t->depth_scale.smoothing);
+  y.Read(d + "follow_after_travel", &t->depth_scale.follow_after_travel);
 }
 
 void ReadMapping(const YamlReader& y, slam::LocalMapperOptions* m) {

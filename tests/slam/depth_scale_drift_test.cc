@@ -1,0 +1,145 @@
+// End to end through the SLAM system on a synthetic world whose "network" depth is right in shape
+// but whose scale drifts with where the camera is (FastDepth on photo_corridor: prediction / truth
+// 1.08 at the start, 1.66 four metres on). The default depth scale mode (auto) must follow the map
+// once the camera has left the place where the map began, and leave the depth as predicted
+// before that, for a hovering camera (whose map's depths are the network's own priors), and for
+// sensor depth.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "dropd/eval/ate.h"
+#include "dropd/slam/slam_system.h"
+#include "synthetic_features.h"
+
+namespace dropd::slam {
+namespace {
+
+using testing::SyntheticWorld;
+using testing::SyntheticWorldOptions;
+
+constexpr double kFps = 30.0;
+constexpr double kDistance = 2.5;  // m, out along the room's x axis (towards a wall) and back
+constexpr double kDrift = 0.5;     // the prediction is 50 % too far at the far end
+// The room is 6 m wide: the first keyframe sees the far wall at ~4.2 m, so the camera gets half
+// a scene depth from its start (the default, 1, suits the photo suite's scenes).
+constexpr double kFollowAfterTravel = 0.5;
+
+struct Outcome {
+  io::Trajectory estimate;
+  std::vector<double> depth_scales;  // TrackingResult::depth_scale per frame
+  std::vector<double> travelled;     // true distance from the first pose / kDistance
+  double ate_sim3 = 0.0;
+  double path = 0.0;
+  double frozen_ate = 0.0;
+  int lost = 0;
+};
+
+double PathLength(const io::Trajectory& t) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i)
+    length += t[i].T_world_cam.DistanceTo(t[i - 1].T_world_cam);
+  return length;
+}
+
+Outcome RunDrift(const io::Trajectory& truth, DepthScaleMode mode, bool sensor = false) {
+  SyntheticWorldOptions world_options;
+  if (!sensor)
+    world_options.depth_model = [](const Vec3d&, const Vec3d& p_cam) { return p_cam.z(); };
+  world_options.depth_noise_rel = 0.02;
+  world_options.num_points = 3000;
+  SyntheticWorld world(world_options);
+  SystemOptions options;
+  options.loop.enabled = false;
+  options.relocalisation = false;
+  options.tracking.depth_scale.mode = mode;
+  options.tracking.depth_scale.follow_after_travel = kFollowAfterTravel;
+  SlamSystem system(options, world.camera(), sensor, nullptr);
+  Outcome outcome;
+  const Vec3d start = truth.front().T_world_cam.translation();
+  for (const io::StampedPose& pose : truth) {
+    frontend::FeatureFrame frame = world.Observe(outcome.travelled.size(), pose);
+    const double away = (pose.T_world_cam.translation() - start).norm() / kDistance;
+    for (std::size_t k = 0; k < frame.depths.size(); ++k) {
+      frame.depths[k] *= 1.0 + kDrift * away;
+      if (frame.depths[k] > 0.0) frame.points_cam[k] *= 1.0 + kDrift * away;
+    }
+    const TrackingResult result = system.Track(frame);
+    outcome.lost += result.state == TrackingState::kLost;
+    outcome.depth_scales.push_back(result.depth_scale);
+    outcome.travelled.push_back(away);
+  }
+  system.Finish();
+  outcome.estimate = system.CameraTrajectory();
+  eval::AteOptions ate;
+  ate.align = eval::AteOptions::kSim3;
+  outcome.ate_sim3 = eval::ComputeAte(truth, outcome.estimate, ate).rmse;
+  outcome.path = PathLength(truth);
+  io::Trajectory frozen = truth;
+  for (auto& p : frozen) p.T_world_cam = truth.front().T_world_cam;
+  ate.align = eval::AteOptions::kNone;  // a frozen camera has no extent to align
+  outcome.frozen_ate = eval::ComputeAte(truth, frozen, ate).rmse;
+  return outcome;
+}
+
+TEST(DepthScaleDriftTest, AutoScaleFollowsTheMapOnceTheCameraHasTravelled) {
+  const io::Trajectory truth = SyntheticWorld::MakeOutAndBack(180, kFps, kDistance, 0.2);
+  const Outcome raw = RunDrift(truth, DepthScaleMode::kRaw);
+  const Outcome followed = RunDrift(truth, DepthScaleMode::kAuto);
+  std::printf(
+      "scale drift %.0f %%, path %.2f m, sim3 ATE: raw %.2f mm, auto %.2f mm, frozen %.1f mm\n",
+      100 * kDrift, followed.path, 1000 * raw.ate_sim3, 1000 * followed.ate_sim3,
+      1000 * followed.frozen_ate);
+  EXPECT_EQ(followed.lost, 0);
+  int untouched = 0, followed_far = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    // The gate opens at half of the first keyframe's ~4.2 m median depth, i.e. ~0.84 of kDistance.
+    // Once open, the gate stays open (the way back keeps following).
+    const bool outbound = i < truth.size() / 2;
+    if (outbound && followed.travelled[i] < 0.6) {
+      EXPECT_EQ(followed.depth_scales[i], 1.0) << "frame " << i << " is still near the start";
+      ++untouched;
+    }
+    if (followed.travelled[i] > 0.95) {
+      // Far end: the prediction is ~1.5x too far and the map, begun at the network's start
+      // scale, says so; the smoothed factor (raw: 1) closes in on 1 / 1.5. Measured 0.78 -> 0.73.
+      EXPECT_LT(followed.depth_scales[i], 0.8) << "frame " << i;
+      EXPECT_GT(followed.depth_scales[i], 1.0 / (1.0 + kDrift) - 0.05) << "frame " << i;
+      ++followed_far;
+    }
+  }
+  EXPECT_GT(untouched, 20);
+  EXPECT_GT(followed_far, 5);
+  // Measured: raw 3.8 mm, auto 3.1 mm on a 5.36 m path. This world's geometry (3000 points on
+  // four walls) already keeps raw depth within 0.1 % of the path, so the gain is modest here; on
+  // photo_corridor seed 2 it is 3.6 -> 2.4 mm (docs/results.md).
+  EXPECT_LT(followed.ate_sim3, 0.9 * raw.ate_sim3);
+  EXPECT_LT(followed.ate_sim3, 0.001 * followed.path);
+  EXPECT_GT(followed.frozen_ate, 5.0 * 0.001 * followed.path) << "a frozen camera must fail";
+}
+
+TEST(DepthScaleDriftTest, AutoScaleLeavesAHoveringCameraAndSensorDepthAsTheyAre) {
+  // 10 cm ellipse in a 6 m room: the camera never gets far from its start, so auto must not touch
+  // the depth: the same trajectory as raw, pose for pose.
+  const io::Trajectory hovering = SyntheticWorld::MakeTrajectory(90, kFps, 0.1, 0.3);
+  const Outcome raw = RunDrift(hovering, DepthScaleMode::kRaw);
+  const Outcome followed = RunDrift(hovering, DepthScaleMode::kAuto);
+  ASSERT_EQ(raw.estimate.size(), followed.estimate.size());
+  for (std::size_t i = 0; i < raw.estimate.size(); ++i) {
+    EXPECT_LT(raw.estimate[i].T_world_cam.DistanceTo(followed.estimate[i].T_world_cam), 1e-12)
+        << "frame " << i;
+  }
+  // map_consistent rescales from the first tracked frame on: the same run is not the same.
+  const Outcome always = RunDrift(hovering, DepthScaleMode::kMapConsistent);
+  double changed = 0.0;
+  for (double s : always.depth_scales) changed = std::max(changed, std::abs(s - 1.0));
+  EXPECT_GT(changed, 1e-4);
+  // Sensor depth is metric: auto never rescales it, however far the camera goes.
+  const io::Trajectory path = SyntheticWorld::MakeOutAndBack(180, kFps, kDistance, 0.2);
+  const Outcome sensor = RunDrift(path, DepthScaleMode::kAuto, /*sensor=*/true);
+  for (double s : sensor.depth_scales) EXPECT_EQ(s, 1.0);
+}
+
+}  // namespace
+}  // namespace dropd::slam
