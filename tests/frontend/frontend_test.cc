@@ -312,5 +312,32 @@ TEST(FrontendTest, SegmentationEveryNFramesCarriesAGrowingMask) {
   EXPECT_THROW(MakeFrontend(bad), ConfigError);
 }
 
+// With held keypoints, the frames between segmentations hold the keypoints the carried labels
+// cover with the same instance, so the static-instance gate sees the person on every frame; the
+// carried mask's growth ring is dropped, not held.
+TEST(FrontendTest, CarriedFramesHoldKeypointsWithTheLastSegmentedInstance) {
+  int calls = 0;
+  dropd::frontend::Setup setup;
+  setup.segmentation_every = 3;
+  setup.carried_mask_growth_px = 6;
+  setup.segmenter_calls = &calls;
+  setup.hold_masked = true;
+  auto frontend = MakeFrontend(setup);
+  const io::InputFrame frame = TexturedFrame({640, 480});
+  const FeatureFrame segmented = frontend->Process(frame);
+  const FeatureFrame carried = frontend->Process(frame);
+  EXPECT_EQ(calls, 1);
+  ASSERT_FALSE(segmented.held.empty());
+  ASSERT_EQ(carried.held.size(), segmented.held.size());
+  EXPECT_EQ(carried.held.instance_classes, segmented.held.instance_classes);
+  for (std::size_t j = 0; j < carried.held.size(); ++j) {
+    EXPECT_EQ(carried.held.keypoints[j].pt, segmented.held.keypoints[j].pt);
+    EXPECT_EQ(carried.held.instance[j], segmented.held.instance[j]);
+    EXPECT_EQ(carried.held.on_instance[j], segmented.held.on_instance[j]);
+  }
+  // The grown mask removes more than it holds: the ring beyond the labels is dropped.
+  EXPECT_GT(carried.num_removed_dynamic, static_cast<int>(carried.held.size()));
+}
+
 }  // namespace
 }  // namespace dropd::frontend

@@ -38,7 +38,7 @@ struct Frontend::ModuleOutputs {
   double keypoints_ms = 0.0;
   double descriptors_ms = 0.0;
   cv::Mat mask;  // dilated dynamic mask; empty when segmentation did not run or failed
-  InstanceLabels labels;  // per-instance labels (hold_masked_keypoints, segmented frames only)
+  InstanceLabels labels;  // per-instance labels (hold_masked_keypoints; carried like the mask)
   std::string segmentation_error;
   double segmentation_ms = 0.0;
 };
@@ -60,7 +60,9 @@ void Frontend::RecordMask(const ModuleOutputs& out) {
   if (options_.segmentation_every <= 1) return;
   const bool usable = out.segmentation_error.empty() && !out.mask.empty();
   last_mask_ = usable ? out.mask.clone() : cv::Mat();  // the frame's copy leaves with the frame
-  frames_since_mask_ = usable ? 0 : -1;                // a failure is retried on the next frame
+  // The labels are only read, by this frame and the carried ones: sharing their pixels is safe.
+  last_labels_ = usable ? out.labels : InstanceLabels();
+  frames_since_mask_ = usable ? 0 : -1;  // a failure is retried on the next frame
 }
 
 cv::Mat Frontend::CarriedMask() {
@@ -147,6 +149,10 @@ void Frontend::RunModules(const io::InputFrame& frame, const cv::Mat& gray, Modu
   } else if (segmenter_) {
     const Stopwatch watch;
     out->mask = CarriedMask();
+    // Held keypoints keep their instance between segmentations (the static-instance gate needs
+    // it on every frame); the labels are not grown, so a keypoint only the grown mask covers is
+    // dropped as before.
+    out->labels = last_labels_;
     out->segmentation_ms = watch.ElapsedMs();
   }
   running.push_back(pool_->Submit(depth_task));

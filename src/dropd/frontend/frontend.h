@@ -102,6 +102,7 @@ class Frontend {
   std::unique_ptr<ThreadPool> pool_;
   std::size_t frames_without_sensor_depth_ = 0;
   cv::Mat last_mask_;           // the last segmented dynamic mask (segmentation_every > 1)
+  InstanceLabels last_labels_;  // and its instance labels (hold_masked_keypoints)
   int frames_since_mask_ = -1;  // frames since last_mask_ was segmented; -1 = none usable
 };
 
