@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "common/test_env.h"
 #include "dropd/system/run_config.h"
@@ -118,6 +119,11 @@ slam:
   const slam::DepthScaleOptions s = LoadRunConfig(path.string()).slam.tracking.depth_scale;
   EXPECT_DOUBLE_EQ(s.follow_after_travel, 2.0);
   EXPECT_DOUBLE_EQ(s.smoothing, 0.5);
+  // Logged with the run (metrics.json's config).
+  const nlohmann::json logged = RunConfigToJson(LoadRunConfig(path.string()));
+  EXPECT_EQ(logged["slam"]["depth_scale_mode"], "auto");
+  EXPECT_DOUBLE_EQ(logged["slam"]["depth_scale_follow_after_travel"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(logged["slam"]["depth_scale_smoothing"].get<double>(), 0.5);
   // Measured with each frame's own estimate before the default became 0.9.
   for (const char* name : {"tum_fr1.yaml", "tum_fr2.yaml", "tum_fr3.yaml", "own_camera.yaml"}) {
     const RunConfig c =

@@ -38,7 +38,8 @@ struct DepthScaleOptions {
   double max_change = 0.5;        // reject estimates that move the factor by more than 50%
   // Low-pass of the factor per tracked frame, in [0, 1): 0 = each frame's estimate. 0.9 (a time
   // constant of ~10 frames) follows a drift and not the frame-to-frame noise of the median: on
-  // photo_corridor 0 / 0.9 / 0.97 gave 3.1 / 1.9 / 4.1 mm (seed 2: 2.5 / 1.7 / 2.2).
+  // photo_corridor, map-consistent from the first frame, 0 / 0.9 / 0.97 gave 3.1 / 1.9 / 4.1 mm
+  // (seed 2: 2.5 / 1.7 / 2.2).
   double smoothing = 0.9;
   // auto: the camera's distance from the first keyframe, in units of that keyframe's median
   // depth, from which on the factor follows the map (and then keeps following). The suite's

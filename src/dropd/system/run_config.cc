@@ -117,6 +117,8 @@ nlohmann::json RunConfigToJson(const RunConfig& c) {
   j["slam"] = {{"threaded", s.threaded},
                {"depth_scale_mode", slam::DepthScaleModeName(s.tracking.depth_scale.mode)},
                {"depth_scale_global_factor", s.tracking.depth_scale.global_factor},
+               {"depth_scale_smoothing", s.tracking.depth_scale.smoothing},
+               {"depth_scale_follow_after_travel", s.tracking.depth_scale.follow_after_travel},
                {"pose_depth_residuals", s.tracking.pose_depth_residuals},
                {"local_ba", s.mapping.local_ba},
                {"depth_priors", s.mapping.ba.use_depth_priors},
