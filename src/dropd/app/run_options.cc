@@ -20,7 +20,8 @@ void AddRunFlags(CLI::App* cmd, RunFlags* f) {
   cmd->add_option("--masks", f->masks, "yolo | selfie | none | gt (rendered masks of synthetic sequences) | a YOLO-seg .onnx/.pt");
   cmd->add_option("--features", f->features, "Feature budget per frame (e.g. 1000, 2000, 3000)");
   cmd->add_option("--camera", f->camera, "Camera preset (tum_fr1, tum_fr2, tum_fr3, tum_ros_default)");
-  cmd->add_option("--depth-scale", f->depth_scale, "auto | raw | global | map_consistent (back-end depth scale)");
+  cmd->add_option("--depth-scale", f->depth_scale,
+                  "auto | raw | global | map_consistent (back-end depth scale)");
   cmd->add_option("--depth-prior", f->depth_prior, "doubt | fixed | orbslam3 (how the back end weighs depth)");
   cmd->add_option("--global-scale", f->global_scale, "Depth scale factor for --depth-scale global");
   cmd->add_option("--d-max", f->d_max, "Reject predicted depth beyond this many metres");
