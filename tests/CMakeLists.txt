@@ -12,7 +12,7 @@ function(dropd_add_test_suite name)
                        PROPERTIES TIMEOUT 600 LABELS ${name})
 endfunction()
 
-add_library(dropd_test_common STATIC common/test_env.cc)
+add_library(dropd_test_common STATIC common/test_env.cc common/trajectory_extent.cc)
 target_include_directories(dropd_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dropd_test_common PUBLIC dropd::core GTest::gtest PRIVATE dropd_compile_options)
 target_compile_definitions(dropd_test_common PUBLIC

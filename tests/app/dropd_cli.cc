@@ -67,13 +67,6 @@ CliResult RunDropd(const std::string& args, const std::filesystem::path& dir) {
   return result;
 }
 
-double PathLength(const io::Trajectory& trajectory) {
-  double length = 0.0;
-  for (std::size_t i = 1; i < trajectory.size(); ++i)
-    length += trajectory[i].T_world_cam.DistanceTo(trajectory[i - 1].T_world_cam);
-  return length;
-}
-
 double FrozenCameraAte(const std::filesystem::path& groundtruth, double begin, double end) {
   io::Trajectory truth;
   for (const auto& pose : io::ReadTumTrajectory(groundtruth)) {

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/trajectory_extent.h"  // PathLength
 #include "dropd/io/trajectory.h"
 
 namespace dropd::testing {
@@ -37,9 +38,6 @@ std::filesystem::path ProcessScratchDir(const std::string& suite);
 // Renders a tiny static_room sequence (160x120, `frames` frames) into `root`/seq with `dropd sim`;
 // `root` is emptied first.
 CliResult RenderTinySequence(const std::filesystem::path& root, int frames);
-
-// Length of the path a trajectory travels (sum of its steps), the scale of path-relative bounds.
-double PathLength(const io::Trajectory& trajectory);
 
 // The ATE of a camera that never moves, against the ground truth in `groundtruth` (TUM file): the
 // RMS distance of the true positions from their centroid, which is where the best alignment puts a

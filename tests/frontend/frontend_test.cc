@@ -317,12 +317,10 @@ TEST(FrontendTest, SegmentationEveryNFramesCarriesAGrowingMask) {
 // carried mask's growth ring is dropped, not held.
 TEST(FrontendTest, CarriedFramesHoldKeypointsWithTheLastSegmentedInstance) {
   int calls = 0;
-  dropd::frontend::Setup setup;
-  setup.segmentation_every = 3;
-  setup.carried_mask_growth_px = 6;
-  setup.segmenter_calls = &calls;
-  setup.hold_masked = true;
-  auto frontend = MakeFrontend(setup);
+  auto frontend = MakeFrontend({.segmentation_every = 3,
+                                .carried_mask_growth_px = 6,
+                                .segmenter_calls = &calls,
+                                .hold_masked = true});
   const io::InputFrame frame = TexturedFrame({640, 480});
   const FeatureFrame segmented = frontend->Process(frame);
   const FeatureFrame carried = frontend->Process(frame);

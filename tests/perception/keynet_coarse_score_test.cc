@@ -87,15 +87,9 @@ TEST(KeyNetCoarseScoreTest, KeypointsAreFullResolutionKeypoints) {
       EXPECT_LT(kp.pt.x, gray.cols - border + 1.0f);
       EXPECT_LT(kp.pt.y, gray.rows - border + 1.0f);
     }
-    const auto other = again.Detect(gray, kBudget);
-    const auto repeated = detector.Detect(gray, kBudget);  // reused scratch memory
-    ASSERT_EQ(other.size(), kps.size());
-    ASSERT_EQ(repeated.size(), kps.size());
-    for (std::size_t i = 0; i < kps.size(); ++i) {
-      EXPECT_EQ(other[i].pt, kps[i].pt);
-      EXPECT_EQ(repeated[i].pt, kps[i].pt);
-      EXPECT_EQ(repeated[i].angle, kps[i].angle);
-    }
+    ASSERT_NO_FATAL_FAILURE(dropd::testing::ExpectSameKeypoints(kps, again.Detect(gray, kBudget)));
+    // Reused scratch memory must not leak state.
+    ASSERT_NO_FATAL_FAILURE(dropd::testing::ExpectSameKeypoints(kps, detector.Detect(gray, kBudget)));
   }
 }
 

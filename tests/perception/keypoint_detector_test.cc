@@ -160,15 +160,9 @@ TEST(KeypointDetectorTest, DetectionIsDeterministic) {
   auto a = MakeKeypointDetector(options);
   auto b = MakeKeypointDetector(options);
   const auto first = a->Detect(gray, 1000);
-  const auto again = a->Detect(gray, 1000);  // reused scratch memory must not leak state
-  const auto other = b->Detect(gray, 1000);
-  ASSERT_EQ(first.size(), again.size());
-  ASSERT_EQ(first.size(), other.size());
-  for (std::size_t i = 0; i < first.size(); ++i) {
-    EXPECT_EQ(first[i].pt, again[i].pt);
-    EXPECT_EQ(first[i].pt, other[i].pt);
-    EXPECT_EQ(first[i].angle, other[i].angle);
-  }
+  // Reused scratch memory must not leak state.
+  ASSERT_NO_FATAL_FAILURE(dropd::testing::ExpectSameKeypoints(first, a->Detect(gray, 1000)));
+  ASSERT_NO_FATAL_FAILURE(dropd::testing::ExpectSameKeypoints(first, b->Detect(gray, 1000)));
 }
 
 TEST(KeypointDetectorTest, FactoryAndOptionsRejectBadConfiguration) {

@@ -10,6 +10,15 @@
 
 namespace dropd::testing {
 
+void ExpectSameKeypoints(const std::vector<cv::KeyPoint>& expected,
+                         const std::vector<cv::KeyPoint>& got) {
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(got[i].pt, expected[i].pt) << "keypoint " << i;
+    EXPECT_EQ(got[i].angle, expected[i].angle) << "keypoint " << i;
+  }
+}
+
 std::vector<std::filesystem::path> ClipRgbFrames(const std::filesystem::path& clip_dir) {
   std::vector<std::filesystem::path> frames;
   std::ifstream list(clip_dir / "rgb.txt");

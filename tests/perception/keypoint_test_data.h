@@ -16,6 +16,11 @@ std::vector<std::filesystem::path> ClipRgbFrames(const std::filesystem::path& cl
 // The image as 8-bit grayscale; fails the current test (and returns empty) if it does not load.
 cv::Mat LoadGray(const std::filesystem::path& path);
 
+// Fails the current test unless `got` has the same keypoints as `expected`, in the same order,
+// at the same positions and orientations (detection must be deterministic).
+void ExpectSameKeypoints(const std::vector<cv::KeyPoint>& expected,
+                         const std::vector<cv::KeyPoint>& got);
+
 // True when /usr/bin/python3 can import torch (needed by scripts/keynet_reference.py).
 bool PythonTorchAvailable();
 

@@ -11,11 +11,13 @@
 
 #include "dropd/eval/ate.h"
 #include "dropd/slam/slam_system.h"
+#include "common/trajectory_extent.h"
 #include "synthetic_features.h"
 
 namespace dropd::slam {
 namespace {
 
+using testing::PathLength;
 using testing::SyntheticWorld;
 using testing::SyntheticWorldOptions;
 
@@ -35,13 +37,6 @@ struct Outcome {
   double frozen_ate = 0.0;
   int lost = 0;
 };
-
-double PathLength(const io::Trajectory& t) {
-  double length = 0.0;
-  for (std::size_t i = 1; i < t.size(); ++i)
-    length += t[i].T_world_cam.DistanceTo(t[i - 1].T_world_cam);
-  return length;
-}
 
 Outcome RunDrift(const io::Trajectory& truth, DepthScaleMode mode, bool sensor = false) {
   SyntheticWorldOptions world_options;
@@ -76,10 +71,7 @@ Outcome RunDrift(const io::Trajectory& truth, DepthScaleMode mode, bool sensor =
   ate.align = eval::AteOptions::kSim3;
   outcome.ate_sim3 = eval::ComputeAte(truth, outcome.estimate, ate).rmse;
   outcome.path = PathLength(truth);
-  io::Trajectory frozen = truth;
-  for (auto& p : frozen) p.T_world_cam = truth.front().T_world_cam;
-  ate.align = eval::AteOptions::kNone;  // a frozen camera has no extent to align
-  outcome.frozen_ate = eval::ComputeAte(truth, frozen, ate).rmse;
+  outcome.frozen_ate = testing::FirstPoseFrozenAte(truth);  // unaligned: nothing to align
   return outcome;
 }
 

@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
 #include "dropd/slam/slam_system.h"
+#include "common/trajectory_extent.h"
 #include "synthetic_features.h"
 
 namespace dropd::slam {
 namespace {
 
+using testing::PathLength;
 using testing::SyntheticWorld;
 using testing::SyntheticWorldOptions;
 
@@ -55,12 +57,6 @@ double RmsError(const RunResult& run) {
     }
   }
   return n > 0 ? std::sqrt(sum_sq / n) : 1e9;
-}
-
-double PathLength(const io::Trajectory& t) {
-  double length = 0.0;
-  for (std::size_t i = 1; i < t.size(); ++i) length += t[i].T_world_cam.DistanceTo(t[i - 1].T_world_cam);
-  return length;
 }
 
 TEST(SlamSystemTest, TracksSyntheticSequenceWithSensorDepthAccurately) {

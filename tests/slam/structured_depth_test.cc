@@ -11,11 +11,13 @@
 #include "dropd/eval/ate.h"
 #include "dropd/slam/depth_prior_preset.h"
 #include "dropd/slam/slam_system.h"
+#include "common/trajectory_extent.h"
 #include "synthetic_features.h"
 
 namespace dropd::slam {
 namespace {
 
+using testing::PathLength;
 using testing::SyntheticWorld;
 using testing::SyntheticWorldOptions;
 
@@ -45,13 +47,6 @@ struct Outcome {
   std::size_t keyframes = 0;
   int culled_keyframes = 0;
 };
-
-double PathLength(const io::Trajectory& t) {
-  double length = 0.0;
-  for (std::size_t i = 1; i < t.size(); ++i)
-    length += t[i].T_world_cam.DistanceTo(t[i - 1].T_world_cam);
-  return length;
-}
 
 struct Setting {
   bool point_uncertainty = false;
@@ -109,11 +104,8 @@ Outcome RunStructured(const std::string& preset, const Setting& setting = {}) {
   outcome.ate_sim3 = eval::ComputeAte(truth, system.CameraTrajectory(), ate).rmse;
   outcome.keyframe_ate_sim3 = eval::ComputeAte(truth, system.KeyFrameTrajectory(), ate).rmse;
   outcome.path = PathLength(truth);
-  io::Trajectory frozen = truth;
-  for (auto& pose : frozen) pose.T_world_cam = truth.front().T_world_cam;
   // A frozen camera has no extent to align; it sits at the truth's first pose.
-  ate.align = eval::AteOptions::kNone;
-  outcome.frozen_ate_sim3 = eval::ComputeAte(truth, frozen, ate).rmse;
+  outcome.frozen_ate_sim3 = testing::FirstPoseFrozenAte(truth);
   return outcome;
 }
 
@@ -282,11 +274,7 @@ TEST(StructuredDepthTest, ScaleAnchorPutsTheMapAtTheNetworksScale) {
   const auto [plain, no_factor] = run(false);
   const io::Trajectory truth = SyntheticWorld::MakeTrajectory(kFrames, 30.0, 0.8, 0.3);
   const double path = PathLength(truth);
-  io::Trajectory frozen = truth;
-  for (auto& pose : frozen) pose.T_world_cam = truth.front().T_world_cam;
-  eval::AteOptions unaligned;
-  unaligned.align = eval::AteOptions::kNone;
-  const double frozen_ate = eval::ComputeAte(truth, frozen, unaligned).rmse;
+  const double frozen_ate = testing::FirstPoseFrozenAte(truth);
   std::printf("scale anchor: se3 ATE %.1f mm (factor %.3f) vs %.1f mm without, path %.2f m\n",
               1000 * anchored, factor, 1000 * plain, path);
   EXPECT_EQ(no_factor, 1.0);

@@ -61,7 +61,7 @@ double Tracker::PointPixelVariance(const MapPoint& mp, const Frame& frame) const
 bool Tracker::FollowsMapScale(const Frame& frame) {
   if (following_map_scale_) return true;
   if (depth_is_sensor_ || !travel_origin_ || !(travel_origin_depth_ > 0.0)) return false;
-  const double travel = (frame.T_cam_world.Inverse().translation() - *travel_origin_).norm();
+  const double travel = (frame.camera_center() - *travel_origin_).norm();
   if (travel < options_.depth_scale.follow_after_travel * travel_origin_depth_) return false;
   following_map_scale_ = true;
   spdlog::info(
@@ -76,7 +76,7 @@ void Tracker::StartTravel(const Frame& frame) {
   for (double d : frame.depths) {
     if (d > 0.0) depths.push_back(d);
   }
-  travel_origin_ = frame.T_cam_world.Inverse().translation();
+  travel_origin_ = frame.camera_center();
   travel_origin_depth_ = depths.empty() ? 0.0 : stats::Median(depths);
   following_map_scale_ = false;
 }
