@@ -143,6 +143,27 @@ slam:
   }
 }
 
+TEST(ConfigsTest, FreeDepthScaleOfThePoseOptimizerIsReadLoggedAndChecked) {
+  EXPECT_EQ(LoadRunConfig("").slam.tracking.pose.depth_scale_log_sigma, 0.0);  // off by default
+  const auto path =
+      dropd::testing::WriteFile(dropd::testing::ScratchDir() / "free_scale.yaml",
+                                "slam: {pose_optimizer: {depth_scale_log_sigma: 0.2}}\n");
+  const RunConfig c = LoadRunConfig(path.string());
+  EXPECT_DOUBLE_EQ(c.slam.tracking.pose.depth_scale_log_sigma, 0.2);
+  EXPECT_DOUBLE_EQ(RunConfigToJson(c)["slam"]["pose_depth_scale_log_sigma"].get<double>(), 0.2);
+  const auto bad =
+      dropd::testing::WriteFile(dropd::testing::ScratchDir() / "bad_free_scale.yaml",
+                                "slam: {pose_optimizer: {depth_scale_log_sigma: -1}}\n");
+  try {
+    LoadRunConfig(bad.string()).slam.tracking.Check();
+    FAIL() << "accepted a negative sigma";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("slam.pose_optimizer.depth_scale_log_sigma"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ConfigsTest, CommandLineDepthPriorStandsInForTheFilesPresetNotForItsKeys) {
   // The file names a preset and widens the priors; --depth-prior fixed replaces the preset, and
   // the file's explicit width still wins over the preset's, as it does over the file's own.

@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "dropd/core/errors.h"
 #include "dropd/core/so3.h"
 #include "dropd/slam/pose_optimizer.h"
 
@@ -70,13 +71,14 @@ TEST(PoseOptimizerTest, RecoversKnownPoseWithNoiseAndOutliers) {
   }
   EXPECT_GE(flagged_true, 95);   // of 100 planted
   EXPECT_LE(flagged_false, 15);  // ~5% of 300 inliers exceed the 95% chi-square bound
-  EXPECT_EQ(result.num_inliers, static_cast<int>(observations.size()) - flagged_true - flagged_false);
+  EXPECT_EQ(result.num_inliers,
+            static_cast<int>(observations.size()) - flagged_true - flagged_false);
 }
 
-// A third of the matches sit on a "poster" (a landscape photo) whose predicted depth is 60 % too far, consistently (a
-// shape error, not noise), the rest have network-grade depth noise. The joint loss must trade the
-// poster's depth against its reprojections and drops the poster's good matches as outliers; the
-// split loss keeps every match and switches only the poster's depth priors off.
+// A third of the matches sit on a "poster" (a landscape photo) whose predicted depth is 60 % too
+// far, consistently (a shape error, not noise), the rest have network-grade depth noise. The joint
+// loss must trade the poster's depth against its reprojections and drops the poster's good matches
+// as outliers; the split loss keeps every match and switches only the poster's depth priors off.
 TEST(PoseOptimizerTest, SplitDepthLossKeepsMatchesWhoseNetworkDepthIsWrong) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> ux(-1.5, 1.5), uz(1.5, 4.0);
@@ -122,6 +124,72 @@ TEST(PoseOptimizerTest, SplitDepthLossKeepsMatchesWhoseNetworkDepthIsWrong) {
   const double joint_error = joint.T_cam_world.DistanceTo(T_true);
   EXPECT_LT(split_error, 0.01);
   EXPECT_LE(split_error, joint_error + 5e-4) << "joint " << joint_error;
+}
+
+TEST(PoseOptimizerTest, ScaleColumnOfTheJacobianMatchesNumeric) {
+  PoseOptimizerOptions options;
+  options.depth_scale_log_sigma = 0.2;
+  const PoseOptimizer optimizer(options, kCamera);
+  const Rigid3d T(so3::ExpQuat(Vec3d(-0.1, 0.05, 0.2)), Vec3d(0.1, 0.2, -0.3));
+  PoseObservation obs;
+  obs.point_world = Vec3d(-0.5, 0.2, 2.5);
+  obs.pixel = Vec2d(300.0, 260.0);
+  obs.depth = 2.2;
+  obs.inv_sigma_depth = 1.0 / 0.3;
+  const double log_scale = 0.15;
+  Vec3d r;
+  Eigen::Matrix<double, 3, 7> J;
+  optimizer.LinearizeScaled(T, std::exp(log_scale), obs, &r, &J);
+  constexpr double kEps = 1e-7;
+  Vec3d rp, rm;
+  optimizer.LinearizeScaled(T, std::exp(log_scale + kEps), obs, &rp, nullptr);
+  optimizer.LinearizeScaled(T, std::exp(log_scale - kEps), obs, &rm, nullptr);
+  const Vec3d numeric = (rp - rm) / (2 * kEps);
+  EXPECT_LT((numeric - J.col(6)).norm(), 1e-5 * J.col(6).norm());
+  EXPECT_EQ(J(0, 6), 0.0);  // the scale moves depth rows only
+  EXPECT_EQ(J(1, 6), 0.0);
+  Mat36d J6;
+  optimizer.Linearize(T, obs, &r, &J6);  // the 6-DoF API is the scale-1 case
+  Vec3d r1;
+  optimizer.LinearizeScaled(T, 1.0, obs, &r1, &J);
+  EXPECT_EQ((r - r1).norm(), 0.0);
+  EXPECT_EQ((J6 - J.leftCols<6>()).norm(), 0.0);
+}
+
+// Every depth of the frame is 25 % too far (a monocular network's common scale error) and
+// otherwise exact. With the scale held the depth rows pull the camera back along its axis; with
+// the free scale the pose comes out exact and the scale is the error's inverse.
+TEST(PoseOptimizerTest, FreeDepthScaleAbsorbsACommonScaleErrorOfTheFramesDepths) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(-1.5, 1.5), uz(1.0, 5.0);
+  const Rigid3d T_true(so3::ExpQuat(Vec3d(0.02, -0.05, 0.04)), Vec3d(0.1, 0.05, -0.2));
+  std::vector<PoseObservation> observations;
+  for (int i = 0; i < 200; ++i) {
+    const Vec3d p_cam(ux(rng), ux(rng) * 0.75, uz(rng));
+    PoseObservation obs;
+    obs.point_world = T_true.Inverse() * p_cam;
+    obs.pixel = kCamera.ProjectUndistorted(p_cam);
+    obs.depth = 1.25 * p_cam.z();
+    obs.inv_sigma_depth = 1.0 / (0.1 * obs.depth);
+    observations.push_back(obs);
+  }
+  Vec6d offset;
+  offset << 0.03, -0.02, 0.04, 0.01, -0.01, 0.02;
+  const Rigid3d start = Rigid3d::Exp(offset) * T_true;
+  PoseOptimizerOptions fixed_options;
+  fixed_options.rounds = 1;  // no outlier classification: the held scale must show its bias
+  PoseOptimizerOptions free_options = fixed_options;
+  free_options.depth_scale_log_sigma = 0.3;
+  const auto fixed = PoseOptimizer(fixed_options, kCamera).Optimize(start, observations);
+  const auto free = PoseOptimizer(free_options, kCamera).Optimize(start, observations);
+  EXPECT_EQ(fixed.depth_scale, 1.0);
+  // The prior on the log scale (0.3) against 200 depth rows at 10 %: a pull of ~1e-3 of the log.
+  EXPECT_NEAR(free.depth_scale, 1.0 / 1.25, 2e-3);
+  EXPECT_LT(free.T_cam_world.DistanceTo(T_true), 1e-3);
+  EXPECT_GT(fixed.T_cam_world.DistanceTo(T_true), 10.0 * free.T_cam_world.DistanceTo(T_true));
+  PoseOptimizerOptions bad;
+  bad.depth_scale_log_sigma = -0.1;
+  EXPECT_THROW(bad.Check(), ConfigError);
 }
 
 TEST(PoseOptimizerTest, OptionsCheckNamesKey) {

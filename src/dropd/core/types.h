@@ -17,6 +17,7 @@ using Vec7d = Eigen::Matrix<double, 7, 1>;
 using Mat3d = Eigen::Matrix3d;
 using Mat4d = Eigen::Matrix4d;
 using Mat6d = Eigen::Matrix<double, 6, 6>;
+using Mat7d = Eigen::Matrix<double, 7, 7>;
 using Mat23d = Eigen::Matrix<double, 2, 3>;
 using Mat26d = Eigen::Matrix<double, 2, 6>;
 using Mat36d = Eigen::Matrix<double, 3, 6>;

@@ -35,9 +35,11 @@ void DepthScaleOptions::Check() const {
     throw ConfigError("slam.depth_scale.global_factor", "must be a positive number");
   }
   if (min_samples < 3) throw ConfigError("slam.depth_scale.min_samples", "must be >= 3");
-  if (!(mad_threshold > 0.0)) throw ConfigError("slam.depth_scale.mad_threshold", "must be positive");
+  if (!(mad_threshold > 0.0))
+    throw ConfigError("slam.depth_scale.mad_threshold", "must be positive");
   if (!(max_change > 0.0)) throw ConfigError("slam.depth_scale.max_change", "must be positive");
-  if (!(smoothing >= 0.0 && smoothing < 1.0)) throw ConfigError("slam.depth_scale.smoothing", "must be in [0, 1)");
+  if (!(smoothing >= 0.0 && smoothing < 1.0))
+    throw ConfigError("slam.depth_scale.smoothing", "must be in [0, 1)");
   if (!(follow_after_travel >= 0.0) || !std::isfinite(follow_after_travel)) {
     throw ConfigError("slam.depth_scale.follow_after_travel", "must be a finite number >= 0");
   }
@@ -47,11 +49,8 @@ DepthScaleEstimator::DepthScaleEstimator(const DepthScaleOptions& options)
     : options_(options),
       factor_(options.mode == DepthScaleMode::kRaw ? 1.0 : options.global_factor) {}
 
-std::optional<double> DepthScaleEstimator::Update(const std::vector<double>& map_depths,
-                                                  const std::vector<double>& raw_depths) {
-  if (options_.mode != DepthScaleMode::kMapConsistent && options_.mode != DepthScaleMode::kAuto) {
-    return std::nullopt;
-  }
+std::optional<double> DepthScaleEstimator::RobustRatio(
+    const std::vector<double>& map_depths, const std::vector<double>& raw_depths) const {
   std::vector<double> ratios;
   ratios.reserve(map_depths.size());
   for (std::size_t i = 0; i < map_depths.size() && i < raw_depths.size(); ++i) {
@@ -70,7 +69,17 @@ std::optional<double> DepthScaleEstimator::Update(const std::vector<double>& map
   if (static_cast<int>(kept.size()) < options_.min_samples) return std::nullopt;
   const double estimate = stats::Median(kept);
   if (std::abs(estimate / factor_ - 1.0) > options_.max_change) return std::nullopt;
-  factor_ = options_.smoothing * factor_ + (1.0 - options_.smoothing) * estimate;
+  return estimate;
+}
+
+std::optional<double> DepthScaleEstimator::Update(const std::vector<double>& map_depths,
+                                                  const std::vector<double>& raw_depths) {
+  if (options_.mode != DepthScaleMode::kMapConsistent && options_.mode != DepthScaleMode::kAuto) {
+    return std::nullopt;
+  }
+  const auto estimate = RobustRatio(map_depths, raw_depths);
+  if (!estimate) return std::nullopt;
+  factor_ = options_.smoothing * factor_ + (1.0 - options_.smoothing) * *estimate;
   return factor_;
 }
 

@@ -62,6 +62,11 @@ class DepthScaleEstimator {
   const DepthScaleOptions& options() const { return options_; }
 
  private:
+  // The median of map / raw depth after MAD trimming, if enough pairs agree and it does not move
+  // the factor by more than max_change.
+  std::optional<double> RobustRatio(const std::vector<double>& map_depths,
+                                    const std::vector<double>& raw_depths) const;
+
   DepthScaleOptions options_;
   double factor_;
 };

@@ -51,6 +51,8 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
   tracking.pose.split_depth = noise.split();
   tracking.pose.depth_cauchy_scale = options_.depth_noise.cauchy_scale;
   tracking.pose.chi2_1d = options_.depth_noise.chi2_1d;
+  // Sensor depth is metric: no free scale for it.
+  if (depth_is_sensor) tracking.pose.depth_scale_log_sigma = 0.0;
   tracker_ = std::make_unique<Tracker>(tracking, map_.get(), camera_, bounds_, pyramid_,
                                        options_.matcher, noise, depth_is_sensor);
   mapper_ = std::make_unique<LocalMapper>(options_.mapping, map_.get(), camera_, bounds_, pyramid_,

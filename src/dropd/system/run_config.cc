@@ -120,6 +120,7 @@ nlohmann::json RunConfigToJson(const RunConfig& c) {
                {"depth_scale_smoothing", s.tracking.depth_scale.smoothing},
                {"depth_scale_follow_after_travel", s.tracking.depth_scale.follow_after_travel},
                {"pose_depth_residuals", s.tracking.pose_depth_residuals},
+               {"pose_depth_scale_log_sigma", s.tracking.pose.depth_scale_log_sigma},
                {"local_ba", s.mapping.local_ba},
                {"depth_priors", s.mapping.ba.use_depth_priors},
                {"sensor_depth_sigma", {s.depth_noise.sensor_min_sigma, s.depth_noise.sensor_quadratic}},

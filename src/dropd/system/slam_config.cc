@@ -38,6 +38,7 @@ void ReadTracking(const YamlReader& y, slam::TrackerOptions* t) {
   y.Read(q + "iterations_per_round", &t->pose.iterations_per_round);
   y.Read(q + "chi2_2d", &t->pose.chi2_2d);
   y.Read(q + "chi2_3d", &t->pose.chi2_3d);
+  y.Read(q + "depth_scale_log_sigma", &t->pose.depth_scale_log_sigma);
   const std::string d = "slam.depth_scale.";
   std::string mode;
   if (y.Read(d + "mode", &mode)) t->depth_scale.mode = slam::ParseDepthScaleMode(mode);
