@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 
+#include "common/rect_instance.h"
 #include "dropd/core/camera_presets.h"
 #include "dropd/core/errors.h"
 #include "dropd/frontend/frontend.h"
@@ -46,19 +47,9 @@ class FakeSegmenter : public perception::InstanceSegmenter {
   std::vector<Instance> Segment(const io::InputFrame& frame) override {
     if (calls_ != nullptr) ++*calls_;
     if (fail_) throw std::runtime_error("segmenter exploded");
-    Instance person;
-    person.class_id = 0;
-    person.score = 0.9f;
-    person.box = person_;
-    person.mask = cv::Mat::zeros(frame.image.size(), CV_8UC1);
-    person.mask(person_).setTo(255);
-    Instance chair;  // a static class: must not mask anything
-    chair.class_id = 56;
-    chair.score = 0.9f;
-    chair.box = cv::Rect(0, 0, 100, 100);
-    chair.mask = cv::Mat(frame.image.size(), CV_8UC1, cv::Scalar(0));
-    chair.mask(cv::Rect(0, 0, 100, 100)).setTo(255);
-    return {person, chair};
+    // The chair is a static class: it must not mask anything.
+    return {testing::RectInstance(frame.image.size(), 0, person_),
+            testing::RectInstance(frame.image.size(), 56, cv::Rect(0, 0, 100, 100))};
   }
   std::string Name() const override { return "fake_seg"; }
 

@@ -5,19 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include "common/rect_instance.h"
+
 namespace dropd::frontend {
 namespace {
 
 const cv::Size kSize(200, 100);
 
 perception::Instance Box(int class_id, cv::Rect box, float score = 0.9f) {
-  perception::Instance instance;
-  instance.class_id = class_id;
-  instance.score = score;
-  instance.box = box;
-  instance.mask = cv::Mat::zeros(kSize, CV_8UC1);
-  instance.mask(box).setTo(255);
-  return instance;
+  return testing::RectInstance(kSize, class_id, box, score);
 }
 
 TEST(InstanceLabelerTest, LabelsBodiesMarginsAndSharedPixels) {

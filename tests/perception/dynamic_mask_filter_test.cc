@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/rect_instance.h"
 #include "dropd/core/errors.h"
 #include "dropd/perception/coco_classes.h"
 #include "dropd/perception/dynamic_mask_filter.h"
@@ -15,13 +16,7 @@ namespace {
 const cv::Size kImage(200, 100);
 
 Instance SquareInstance(int class_id, const cv::Rect& rect, float score = 0.9f) {
-  Instance instance;
-  instance.class_id = class_id;
-  instance.score = score;
-  instance.box = rect;
-  instance.mask = cv::Mat::zeros(kImage, CV_8UC1);
-  instance.mask(rect).setTo(255);
-  return instance;
+  return testing::RectInstance(kImage, class_id, rect, score);
 }
 
 TEST(DynamicMaskFilterTest, DilatedMaskRemovesKeypointsInsideAndKeepsThoseBeyondTheRadius) {
