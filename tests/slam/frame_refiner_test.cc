@@ -127,6 +127,42 @@ TEST_F(FrameRefinerTest, FollowsTheReferenceKeyFrameAndMergedPoints) {
   EXPECT_LT(relative_error.translation().norm(), 1e-4);
 }
 
+TEST_F(FrameRefinerTest, FinalPassResolvesSettledFramesAgainstTheFinalMap) {
+  // Re-solved when due, then bundle adjustment moves the keyframe and its points once more
+  // (rigidly, so the truth relative to the keyframe stays the same, and the points' positions
+  // change under the frame): only the final pass brings the frame back onto the final map.
+  const auto run = [&](int final_pass_frames) {
+    records_.resize(1);
+    SetUp();
+    FrameRefinementOptions options;
+    options.delay_keyframes = 1;
+    options.final_pass_frames = final_pass_frames;
+    FrameRefiner refiner(options, &optimizer_);
+    refiner.Add(0, 1, ExactMatches(/*with_depth=*/false));
+    EXPECT_EQ(refiner.RefineDue(2, &records_), 1);
+    EXPECT_EQ(refiner.kept_for_final_pass(), final_pass_frames > 0 ? 1u : 0u);
+    // The points move without the keyframe: a later BA changed the map's shape near the frame.
+    for (MapPoint* mp : points_) mp->SetPosition(mp->position() + Vec3d(0.03, 0.0, 0.0));
+    refiner.RefineAll(&records_);
+    EXPECT_EQ(refiner.kept_for_final_pass(), 0u);
+    EXPECT_EQ(refiner.refined(), 1) << "the final pass is counted apart";
+    // Where the moved points put the camera: the truth shifted by the same 3 cm.
+    const Rigid3d T = records_[0].T_cam_ref * keyframe_->ResolvedT_cam_world();
+    const Vec3d expected = true_T_cam_world_.Inverse().translation() + Vec3d(0.03, 0.0, 0.0);
+    return std::make_pair((T.Inverse().translation() - expected).norm(),
+                          refiner.final_pass_refined());
+  };
+  const auto [with_pass_error, with_pass_count] = run(10);
+  EXPECT_EQ(with_pass_count, 1);
+  EXPECT_LT(with_pass_error, 1e-4);
+  const auto [without_error, without_count] = run(0);
+  EXPECT_EQ(without_count, 0);
+  EXPECT_GT(without_error, 0.02);
+  FrameRefinementOptions bad;
+  bad.final_pass_frames = -1;
+  EXPECT_THROW(bad.Check(), ConfigError);
+}
+
 TEST_F(FrameRefinerTest, KeepsTheTrackedPoseWhenTooFewMatchesSurvive) {
   auto matches = ExactMatches(/*with_depth=*/true);
   for (std::size_t i = 0; i < points_.size() * 8 / 10; ++i) points_[i]->SetBad();

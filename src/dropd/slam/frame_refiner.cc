@@ -33,6 +33,8 @@ void FrameRefinementOptions::Check() const {
     throw ConfigError("slam.frame_refinement.min_point_observations", "must be >= 0");
   if (min_mature_matches < 3)
     throw ConfigError("slam.frame_refinement.min_mature_matches", "must be >= 3");
+  if (final_pass_frames < 0)
+    throw ConfigError("slam.frame_refinement.final_pass_frames", "must be >= 0");
 }
 
 FrameRefiner::FrameRefiner(const FrameRefinementOptions& options, const PoseOptimizer* optimizer,
@@ -55,19 +57,35 @@ int FrameRefiner::RefineDue(std::size_t keyframes_created, std::vector<Trajector
   const auto due = [&](const Pending& p) {
     return keyframes_created >= p.keyframes_created + delay || pending_.size() > max_pending;
   };
+  const auto keep = static_cast<std::size_t>(options_.final_pass_frames);
   while (!pending_.empty() && delay > 0 && due(pending_.front())) {
-    replaced += Refine(pending_.front(), &records->at(pending_.front().record_index));
+    replaced += RefineCounted(pending_.front(), &records->at(pending_.front().record_index));
+    if (keep > 0) settled_.push_back(std::move(pending_.front()));
     pending_.pop_front();
+    if (settled_.size() > keep) settled_.pop_front();
   }
   return replaced;
 }
 
 int FrameRefiner::RefineAll(std::vector<TrajectoryRecord>* records) {
   int replaced = 0;
+  for (const Pending& settled : settled_) {
+    const bool refined = Refine(settled, &records->at(settled.record_index)) == Outcome::kRefined;
+    final_refined_ += refined;
+    replaced += refined;
+  }
+  settled_.clear();
   for (const Pending& pending : pending_)
-    replaced += Refine(pending, &records->at(pending.record_index));
+    replaced += RefineCounted(pending, &records->at(pending.record_index));
   pending_.clear();
   return replaced;
+}
+
+bool FrameRefiner::RefineCounted(const Pending& pending, TrajectoryRecord* record) {
+  const Outcome outcome = Refine(pending, record);
+  refined_ += outcome == Outcome::kRefined;
+  rejected_ += outcome == Outcome::kRejected;
+  return outcome == Outcome::kRefined;
 }
 
 std::vector<PoseObservation> FrameRefiner::Observations(const Pending& pending,
@@ -95,11 +113,11 @@ std::vector<PoseObservation> FrameRefiner::Observations(const Pending& pending,
   return enough ? mature : all;
 }
 
-bool FrameRefiner::Refine(const Pending& pending, TrajectoryRecord* record) {
+FrameRefiner::Outcome FrameRefiner::Refine(const Pending& pending, TrajectoryRecord* record) const {
   if (pending.is_keyframe && record->reference != nullptr && !record->reference->IsBad()) {
-    return false;  // a live keyframe: bundle adjustment owns its pose
+    return Outcome::kSkipped;  // a live keyframe: bundle adjustment owns its pose
   }
-  if (record->reference == nullptr || pending.matches.size() < 3) return false;
+  if (record->reference == nullptr || pending.matches.size() < 3) return Outcome::kSkipped;
   const Rigid3d T_cam_world_ref = record->reference->ResolvedT_cam_world();
   const Rigid3d initial = record->T_cam_ref * T_cam_world_ref;
   // Too many of the frame's points culled or merged away: the map around it changed too much.
@@ -107,8 +125,7 @@ bool FrameRefiner::Refine(const Pending& pending, TrajectoryRecord* record) {
   const std::vector<PoseObservation> observations = Observations(pending, &resolved);
   const double ratio = options_.min_inlier_ratio;
   if (static_cast<double>(resolved) < ratio * static_cast<double>(pending.matches.size())) {
-    ++rejected_;
-    return false;
+    return Outcome::kRejected;
   }
   const PoseOptimizationResult result = optimizer_->Optimize(initial, observations);
   const double shift =
@@ -116,12 +133,10 @@ bool FrameRefiner::Refine(const Pending& pending, TrajectoryRecord* record) {
   const double needed = ratio * static_cast<double>(observations.size());
   if (!result.T_cam_world.IsFinite() || result.num_inliers < needed ||
       !(shift < options_.max_shift_m)) {
-    ++rejected_;
-    return false;
+    return Outcome::kRejected;
   }
   record->T_cam_ref = result.T_cam_world * T_cam_world_ref.Inverse();
-  ++refined_;
-  return true;
+  return Outcome::kRefined;
 }
 
 }  // namespace dropd::slam

@@ -48,6 +48,13 @@ struct FrameRefinementOptions {
   // sensor depth one keyframe's measurement is metric and every match is used. 0 = all.
   int min_point_observations = 2;
   int min_mature_matches = 30;
+  // When the run finishes, the frames re-solved during it are re-solved once more, against the
+  // final map (the latest this many of them; ~10 kB each, so memory stays bounded). Bundle
+  // adjustment keeps moving points after a frame's delay has passed: with the map-consistent
+  // depth scale on photo_desk, frames re-solved 5 keyframes after they were tracked ended at 1.4
+  // / 1.7 mm sim3 while the keyframes were at 0.5 mm; re-solved at the end, 0.6 / 0.5 mm
+  // (docs/results.md, stop 17). 0 = off.
+  int final_pass_frames = 2000;
 
   void Check() const;
 };
@@ -72,13 +79,17 @@ class FrameRefiner {
   // freezes it relative to its parent, and bundle adjustment no longer moves it.
   void Add(std::size_t record_index, std::size_t keyframes_created,
            std::vector<StoredMatch> matches, bool is_keyframe = false);
-  // Re-solves the frames that are due (or all of them) and forgets their matches; requires the map
-  // lock. Returns how many poses were replaced.
+  // Re-solves the frames that are due and keeps their matches for the final pass (or forgets
+  // them); requires the map lock. Returns how many poses were replaced.
   int RefineDue(std::size_t keyframes_created, std::vector<TrajectoryRecord>* records);
+  // End of the run: re-solves every waiting frame and, once more, every frame kept for the final
+  // pass, then forgets all matches. Returns how many poses were replaced.
   int RefineAll(std::vector<TrajectoryRecord>* records);
 
   std::size_t pending() const { return pending_.size(); }
+  std::size_t kept_for_final_pass() const { return settled_.size(); }
   int refined() const { return refined_; }
+  int final_pass_refined() const { return final_refined_; }
   int rejected() const { return rejected_; }
   int added() const { return added_; }
 
@@ -89,7 +100,10 @@ class FrameRefiner {
     std::vector<StoredMatch> matches;
     bool is_keyframe = false;
   };
-  bool Refine(const Pending& pending, TrajectoryRecord* record);
+  enum class Outcome { kSkipped, kRefined, kRejected };
+  Outcome Refine(const Pending& pending, TrajectoryRecord* record) const;
+  // Refine, counted in refined_ / rejected_.
+  bool RefineCounted(const Pending& pending, TrajectoryRecord* record);
 
   // The matches whose points still exist, as they are now; if enough are mature
   // (min_point_observations), only those. `resolved` counts the matches whose points still exist.
@@ -99,7 +113,9 @@ class FrameRefiner {
   bool depth_is_sensor_;
   const PoseOptimizer* optimizer_;
   std::deque<Pending> pending_;
+  std::deque<Pending> settled_;  // re-solved once, kept for the final pass
   int refined_ = 0;
+  int final_refined_ = 0;
   int rejected_ = 0;
   int added_ = 0;
 };

@@ -1,6 +1,7 @@
 // Tracker: frames handed to the frame refiner (frame_refiner.h), kept apart from tracker.cc's
 // matching and keyframe logic. Each tracked frame's inlier matches are stored as they entered its
-// last pose optimisation, and frames whose delay has passed are re-solved against the map.
+// last pose optimisation, and frames whose delay has passed are re-solved against the map (and
+// once more against the final map when the run ends).
 
 #include <spdlog/spdlog.h>
 
@@ -34,8 +35,10 @@ void Tracker::KeepForRefinement(const Frame& frame, bool is_keyframe) {
 
 void Tracker::RefinePendingFrames() {
   frame_refiner_.RefineAll(&records_);
-  spdlog::debug("frame refinement: {} poses re-solved, {} kept as tracked",
-                frame_refiner_.refined(), frame_refiner_.rejected());
+  spdlog::debug("frame refinement: {} poses re-solved, {} kept as tracked, {} re-solved again "
+                "against the final map",
+                frame_refiner_.refined(), frame_refiner_.rejected(),
+                frame_refiner_.final_pass_refined());
 }
 
 void Tracker::ScaleTrajectory(double scale) {

@@ -185,6 +185,7 @@ void ReadFrameRefinement(const YamlReader& y, slam::FrameRefinementOptions* f) {
   y.Read(p + "max_shift_m", &f->max_shift_m);
   y.Read(p + "min_point_observations", &f->min_point_observations);
   y.Read(p + "min_mature_matches", &f->min_mature_matches);
+  y.Read(p + "final_pass_frames", &f->final_pass_frames);
 }
 
 void ReadScaleAnchor(const YamlReader& y, slam::ScaleAnchorOptions* a) {
