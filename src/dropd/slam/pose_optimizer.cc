@@ -137,6 +137,8 @@ void PoseOptimizer::NormalEquations(const Rigid3d& T, double log_scale,
                                     Vec7d* b) const {
   H->setZero();
   b->setZero();
+  const double sigma = options_.depth_scale_log_sigma;
+  const bool free_scale = sigma > 0.0;
   const double scale = std::exp(log_scale);
   for (std::size_t i = 0; i < observations.size(); ++i) {
     if (state.outliers[i]) continue;
@@ -145,19 +147,21 @@ void PoseOptimizer::NormalEquations(const Rigid3d& T, double log_scale,
     LinearizeScaled(T, scale, observations[i], &r, &J);
     const Robustified w = Robustify(r, observations[i], robust, !state.depth_outliers[i]);
     const Vec3d weights(w.w_px, w.w_px, w.w_depth);
-    H->noalias() += J.transpose() * weights.asDiagonal() * J;
-    b->noalias() += J.transpose() * weights.asDiagonal() * r;
+    if (free_scale) {
+      H->noalias() += J.transpose() * weights.asDiagonal() * J;
+      b->noalias() += J.transpose() * weights.asDiagonal() * r;
+    } else {
+      // The hot path (the option is off by default): only the pose block.
+      const auto J6 = J.leftCols<6>();
+      H->topLeftCorner<6, 6>().noalias() += J6.transpose() * weights.asDiagonal() * J6;
+      b->head<6>().noalias() += J6.transpose() * weights.asDiagonal() * r;
+    }
   }
-  const double sigma = options_.depth_scale_log_sigma;
-  if (sigma > 0.0) {
+  if (free_scale) {
     (*H)(6, 6) += 1.0 / (sigma * sigma);
     (*b)(6) += log_scale / (sigma * sigma);
   } else {
-    // Scale held: its row and column become an identity, so the solve is the 6-DoF one.
-    H->row(6).setZero();
-    H->col(6).setZero();
-    (*H)(6, 6) = 1.0;
-    (*b)(6) = 0.0;
+    (*H)(6, 6) = 1.0;  // scale held: an identity row, so the solve is the 6-DoF one
   }
 }
 
