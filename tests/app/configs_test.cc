@@ -114,16 +114,25 @@ TEST(ConfigsTest, DepthScaleKeysReachTheTrackerAndShippedMapConsistentFilesKeepT
   EXPECT_EQ(defaults.slam.tracking.depth_scale.mode, slam::DepthScaleMode::kAuto);
   const auto path = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "scale.yaml", R"(
 slam:
-  depth_scale: {mode: auto, follow_after_travel: 2.0, smoothing: 0.5}
+  depth_scale: {mode: auto, follow_after_travel: 2.0, smoothing: 0.5,
+                follow_from_start_relative_sigma: 0.25}
+  tracking: {close_depth_on_raw: false}
 )");
   const slam::DepthScaleOptions s = LoadRunConfig(path.string()).slam.tracking.depth_scale;
   EXPECT_DOUBLE_EQ(s.follow_after_travel, 2.0);
   EXPECT_DOUBLE_EQ(s.smoothing, 0.5);
+  EXPECT_DOUBLE_EQ(s.follow_from_start_relative_sigma, 0.25);
+  EXPECT_DOUBLE_EQ(defaults.slam.tracking.depth_scale.follow_from_start_relative_sigma, 0.2);
+  EXPECT_TRUE(defaults.slam.tracking.close_depth_on_raw);
+  EXPECT_FALSE(LoadRunConfig(path.string()).slam.tracking.close_depth_on_raw);
   // Logged with the run (metrics.json's config).
   const nlohmann::json logged = RunConfigToJson(LoadRunConfig(path.string()));
   EXPECT_EQ(logged["slam"]["depth_scale_mode"], "auto");
   EXPECT_DOUBLE_EQ(logged["slam"]["depth_scale_follow_after_travel"].get<double>(), 2.0);
   EXPECT_DOUBLE_EQ(logged["slam"]["depth_scale_smoothing"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(
+      logged["slam"]["depth_scale_follow_from_start_relative_sigma"].get<double>(), 0.25);
+  EXPECT_EQ(logged["slam"]["close_depth_on_raw"], false);
   // Measured with each frame's own estimate before the default became 0.9.
   for (const char* name : {"tum_fr1.yaml", "tum_fr2.yaml", "tum_fr3.yaml", "own_camera.yaml"}) {
     const RunConfig c =

@@ -2,6 +2,7 @@ dropd_add_test_suite(dropd_slam_tests
   SOURCES
     ba_residuals_test.cc
     binary_io_test.cc
+    close_points_test.cc
     depth_reliability_estimator_test.cc
     depth_scale_drift_test.cc
     depth_scale_estimator_test.cc

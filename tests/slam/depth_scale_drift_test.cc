@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <functional>
 
 #include "dropd/eval/ate.h"
 #include "dropd/slam/slam_system.h"
@@ -38,7 +39,8 @@ struct Outcome {
   int lost = 0;
 };
 
-Outcome RunDrift(const io::Trajectory& truth, DepthScaleMode mode, bool sensor = false) {
+Outcome RunDrift(const io::Trajectory& truth, DepthScaleMode mode, bool sensor = false,
+                 const std::function<void(SystemOptions&)>& configure = {}) {
   SyntheticWorldOptions world_options;
   if (!sensor)
     world_options.depth_model = [](const Vec3d&, const Vec3d& p_cam) { return p_cam.z(); };
@@ -50,6 +52,7 @@ Outcome RunDrift(const io::Trajectory& truth, DepthScaleMode mode, bool sensor =
   options.relocalisation = false;
   options.tracking.depth_scale.mode = mode;
   options.tracking.depth_scale.follow_after_travel = kFollowAfterTravel;
+  if (configure) configure(options);
   SlamSystem system(options, world.camera(), sensor, nullptr);
   Outcome outcome;
   const Vec3d start = truth.front().T_world_cam.translation();
@@ -103,7 +106,7 @@ TEST(DepthScaleDriftTest, AutoScaleFollowsTheMapOnceTheCameraHasTravelled) {
   }
   EXPECT_GT(untouched, 20);
   EXPECT_GT(followed_far, 5);
-  // Measured: raw 3.8 mm, auto 3.1 mm on a 5.36 m path. This world's geometry (3000 points on
+  // Measured: raw 3.6 mm, auto 3.0 mm on a 5.36 m path. This world's geometry (3000 points on
   // four walls) already keeps raw depth within 0.1 % of the path, so the gain is modest here; on
   // photo_corridor seed 2 it is 3.6 -> 2.4 mm (docs/results.md).
   EXPECT_LT(followed.ate_sim3, 0.9 * raw.ate_sim3);
@@ -130,6 +133,38 @@ TEST(DepthScaleDriftTest, AutoScaleLeavesAHoveringCameraAndSensorDepthAsTheyAre)
   // Sensor depth is metric: auto never rescales it, however far the camera goes.
   const io::Trajectory path = SyntheticWorld::MakeOutAndBack(180, kFps, kDistance, 0.2);
   const Outcome sensor = RunDrift(path, DepthScaleMode::kAuto, /*sensor=*/true);
+  for (double s : sensor.depth_scales) EXPECT_EQ(s, 1.0);
+}
+
+TEST(DepthScaleDriftTest, AutoScaleFollowsFromTheFirstFrameWhereTheNetworkDeclaresAWideError) {
+  // Priors 30 % wide (FastDepth declares 0.3): auto follows the map from the first frame, even on
+  // a hovering camera, i.e. it is map_consistent pose for pose; with the rule off (0) it is raw.
+  const io::Trajectory hovering = SyntheticWorld::MakeTrajectory(90, kFps, 0.1, 0.3);
+  const auto wide = [](SystemOptions& o) { o.depth_noise.predicted_relative = 0.3; };
+  const auto wide_rule_off = [](SystemOptions& o) {
+    o.depth_noise.predicted_relative = 0.3;
+    o.tracking.depth_scale.follow_from_start_relative_sigma = 0.0;
+  };
+  const Outcome followed = RunDrift(hovering, DepthScaleMode::kAuto, false, wide);
+  const Outcome consistent = RunDrift(hovering, DepthScaleMode::kMapConsistent, false, wide);
+  const Outcome gated = RunDrift(hovering, DepthScaleMode::kAuto, false, wide_rule_off);
+  const Outcome raw = RunDrift(hovering, DepthScaleMode::kRaw, false, wide);
+  ASSERT_EQ(followed.estimate.size(), consistent.estimate.size());
+  ASSERT_EQ(gated.estimate.size(), raw.estimate.size());
+  double moved = 0.0;
+  for (std::size_t i = 0; i < followed.estimate.size(); ++i) {
+    EXPECT_LT(followed.estimate[i].T_world_cam.DistanceTo(consistent.estimate[i].T_world_cam),
+              1e-12)
+        << "frame " << i;
+    EXPECT_EQ(followed.depth_scales[i], consistent.depth_scales[i]) << "frame " << i;
+    EXPECT_LT(gated.estimate[i].T_world_cam.DistanceTo(raw.estimate[i].T_world_cam), 1e-12)
+        << "frame " << i;
+    moved = std::max(moved, std::abs(followed.depth_scales[i] - 1.0));
+  }
+  EXPECT_GT(moved, 1e-4) << "the factor must have followed the map";
+  for (double s : gated.depth_scales) EXPECT_EQ(s, 1.0);
+  // Sensor depth is metric whatever width is configured.
+  const Outcome sensor = RunDrift(hovering, DepthScaleMode::kAuto, /*sensor=*/true, wide);
   for (double s : sensor.depth_scales) EXPECT_EQ(s, 1.0);
 }
 

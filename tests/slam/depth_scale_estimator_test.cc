@@ -65,6 +65,11 @@ TEST(DepthScaleEstimatorTest, ParsesModesAndRejectsBadOptions) {
   DepthScaleOptions travel;
   travel.follow_after_travel = -0.5;
   EXPECT_THROW(travel.Check(), ConfigError);
+  DepthScaleOptions width;
+  width.follow_from_start_relative_sigma = -0.1;
+  EXPECT_THROW(width.Check(), ConfigError);
+  width.follow_from_start_relative_sigma = 0.0;  // 0 = never follow from the start
+  EXPECT_NO_THROW(width.Check());
 }
 
 }  // namespace

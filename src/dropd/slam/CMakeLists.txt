@@ -6,6 +6,7 @@ dropd_add_layer(slam
     depth_reliability_estimator.cc
     binary_io.cc
     checksummed_file.cc
+    close_points.cc
     crc32.cc
     descriptor.cc
     descriptor_matcher.cc

@@ -43,6 +43,11 @@ void DepthScaleOptions::Check() const {
   if (!(follow_after_travel >= 0.0) || !std::isfinite(follow_after_travel)) {
     throw ConfigError("slam.depth_scale.follow_after_travel", "must be a finite number >= 0");
   }
+  if (!(follow_from_start_relative_sigma >= 0.0) ||
+      !std::isfinite(follow_from_start_relative_sigma)) {
+    throw ConfigError("slam.depth_scale.follow_from_start_relative_sigma",
+                      "must be a finite number >= 0");
+  }
 }
 
 DepthScaleEstimator::DepthScaleEstimator(const DepthScaleOptions& options)

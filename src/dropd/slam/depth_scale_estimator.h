@@ -10,14 +10,16 @@
 //   global         - one fixed factor for the whole sequence (slam.depth_scale.global_factor);
 //   map_consistent - the first keyframe uses the global factor, every later frame is rescaled to the
 //                    map by the estimate above;
-//   auto           - (the default) raw while the camera stays near where the map began, then
-//                    map_consistent once it is `follow_after_travel` scene depths away from the
-//                    first keyframe. Near the start, the map's depths are the network's own priors
-//                    (a circular reference that hurt the hovering photo_desk and photo_rotation:
-//                    0.9 -> 1.4, 3.8 -> 4.3 mm); along a long path the network's scale drifts
-//                    (FastDepth on photo_corridor: prediction / truth 1.08 -> 1.66 over 4 m) and
-//                    the views have triangulated the map, which then knows the scale better.
-//                    Predicted depth only: sensor depth stays as measured.
+//   auto           - (the default) map_consistent from the first frame for a network whose
+//                    declared error is wide (follow_from_start_relative_sigma); otherwise raw
+//                    while the camera stays near where the map began, then map_consistent once
+//                    it is `follow_after_travel` scene depths away from the first keyframe.
+//                    Near the start, the map's depths are the network's own priors (a circular
+//                    reference that hurt the hovering photo_desk and photo_rotation before frames
+//                    were re-solved at the end of a run); along a long path the network's scale
+//                    drifts (FastDepth on photo_corridor: prediction / truth 1.08 -> 1.66 over
+//                    4 m) and the views have triangulated the map, which then knows the scale
+//                    better. Predicted depth only: sensor depth stays as measured.
 
 #include <optional>
 #include <string>
@@ -45,6 +47,15 @@ struct DepthScaleOptions {
   // depth, from which on the factor follows the map (and then keeps following). The suite's
   // hovering sequences stay below 0.4, photo_corridor reaches 2.5.
   double follow_after_travel = 1.0;
+  // auto: predicted depth whose prior width (slam.depth_noise.predicted_relative, by default the
+  // depth model's declared error) is at least this follows the map from the first frame instead.
+  // A network that wide errs by what it sees, and its scale moves with the view even where the
+  // camera hovers (FastDepth, 0.3: prediction / truth 1.09-2.30 over photo_desk, whose camera gets
+  // 0.36 scene depths from its start); on the photo suite following from the first frame met <= 2x
+  // the exact-depth ATE on 12 of 12 sequences, the travel gate on 9. Narrower (Depth Anything
+  // V2-class, 0.12) networks keep their scale better than a map can, and following cost loop_room
+  // (simulated DAv2) 10.0 -> 26.9 mm se3 (docs/results.md, stop 18). 0 = never (travel gate only).
+  double follow_from_start_relative_sigma = 0.2;
 
   void Check() const;
 };

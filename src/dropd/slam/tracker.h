@@ -84,6 +84,8 @@ class Tracker {
   // the map's scale to be followed (latched once true); StartTravel sets that origin.
   bool FollowsMapScale(const Frame& frame);
   void StartTravel(const Frame& frame);
+  // Depth scale mode auto: whether the network's prior width alone says to follow the map.
+  bool FollowsFromStart() const;
   bool UpdateDepthReliability(const Frame& frame);
   void ApplyDepthScale(Frame& frame, double factor) const;
   void AssignDepthSigmas(Frame& frame) const;

@@ -78,7 +78,20 @@ void Tracker::StartTravel(const Frame& frame) {
   }
   travel_origin_ = frame.camera_center();
   travel_origin_depth_ = depths.empty() ? 0.0 : stats::Median(depths);
-  following_map_scale_ = false;
+  following_map_scale_ = FollowsFromStart();
+}
+
+bool Tracker::FollowsFromStart() const {
+  const double threshold = options_.depth_scale.follow_from_start_relative_sigma;
+  if (depth_is_sensor_ || options_.depth_scale.mode != DepthScaleMode::kAuto || threshold <= 0.0)
+    return false;
+  const double width = depth_noise_.options().predicted_relative;
+  if (width < threshold) return false;
+  spdlog::info(
+      "depth priors {:.0f} % wide (>= {:.0f} %): the depth scale follows the map from the first "
+      "frame",
+      100.0 * width, 100.0 * threshold);
+  return true;
 }
 
 bool Tracker::UpdateDepthScale(Frame& frame) {

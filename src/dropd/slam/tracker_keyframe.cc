@@ -3,6 +3,7 @@
 // points, a timeout), plus, with predicted depth, the baseline to the last keyframe: parallax is
 // what lets the views correct the network.
 
+#include "dropd/slam/close_points.h"
 #include "dropd/slam/keyframe.h"
 #include "dropd/slam/map_point.h"
 #include "dropd/slam/tracker.h"
@@ -14,20 +15,15 @@ bool Tracker::NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle)
   const int min_obs = map_->NumKeyFrames() <= 2 ? 2 : 3;
   const int ref_tracked =
       reference_keyframe_ ? reference_keyframe_->NumTrackedMapPoints(min_obs) : 0;
-  int close_tracked = 0;
-  int close_untracked = 0;
-  for (std::size_t i = 0; i < frame.size(); ++i) {
-    const double d = frame.depths[i];
-    // A mover's flagged keypoints are no reason for a keyframe: they never become map points.
-    if (d <= 0.0 || d > options_.close_depth || frame.dynamic[i]) continue;
-    if (frame.map_points[i] != nullptr) {
-      ++close_tracked;
-    } else {
-      ++close_untracked;
-    }
+  std::optional<double> network_factor;
+  if (options_.close_depth_on_raw && !depth_is_sensor_) {
+    network_factor = options_.depth_scale.mode == DepthScaleMode::kRaw
+                         ? 1.0
+                         : options_.depth_scale.global_factor;
   }
+  const ClosePointCounts close = CountClosePoints(frame, options_.close_depth, network_factor);
   const bool need_close =
-      close_tracked < options_.close_tracked_min && close_untracked > options_.close_untracked_min;
+      close.tracked < options_.close_tracked_min && close.untracked > options_.close_untracked_min;
   const bool timeout =
       since_last >= static_cast<std::size_t>(options_.max_frames_between_keyframes);
   const bool idle_ok =

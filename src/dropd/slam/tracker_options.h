@@ -45,6 +45,13 @@ struct TrackerOptions {
   // 0 = off (as with sensor depth, which needs no parallax).
   double keyframe_baseline_ratio_predicted = 0.05;
   double close_depth = 3.0;               // m; "close" points are well constrained by depth
+  // Predicted depth: count close points by the network's depth (times the global factor), not by
+  // the map-consistent rescaled one. On a hovering camera the map and the factor shrink together
+  // (photo_rotation: factor 1 -> 0.62-0.78), ever more points fall below close_depth, the close
+  // test stops asking for keyframes and the map thins out (52 -> 14 keyframes, sim3 3.4 -> 3.9
+  // mm; seed 4: 58 -> 17, 4.3 -> 7.6). By the network's depth the policy is the same for every
+  // depth-scale mode (3.4, 3.9 mm). No effect with sensor depth or raw / global scale.
+  bool close_depth_on_raw = true;
   int close_tracked_min = 100;            // insert if fewer close points tracked ...
   int close_untracked_min = 70;           // ... and this many close points could be added
   int keyframe_min_inliers = 15;          // never insert on a weaker frame

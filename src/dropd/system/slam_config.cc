@@ -28,6 +28,7 @@ void ReadTracking(const YamlReader& y, slam::TrackerOptions* t) {
   y.Read(p + "keyframe_tracked_ratio_predicted", &t->keyframe_tracked_ratio_predicted);
   y.Read(p + "keyframe_baseline_ratio_predicted", &t->keyframe_baseline_ratio_predicted);
   y.Read(p + "close_depth", &t->close_depth);
+  y.Read(p + "close_depth_on_raw", &t->close_depth_on_raw);
   y.Read(p + "close_tracked_min", &t->close_tracked_min);
   y.Read(p + "close_untracked_min", &t->close_untracked_min);
   y.Read(p + "keyframe_min_inliers", &t->keyframe_min_inliers);
@@ -48,6 +49,7 @@ void ReadTracking(const YamlReader& y, slam::TrackerOptions* t) {
   y.Read(d + "max_change", &t->depth_scale.max_change);
   y.Read(d + "smoothing", &t->depth_scale.smoothing);
   y.Read(d + "follow_after_travel", &t->depth_scale.follow_after_travel);
+  y.Read(d + "follow_from_start_relative_sigma", &t->depth_scale.follow_from_start_relative_sigma);
 }
 
 void ReadMapping(const YamlReader& y, slam::LocalMapperOptions* m) {
