@@ -51,8 +51,7 @@ void DepthScaleOptions::Check() const {
 }
 
 DepthScaleEstimator::DepthScaleEstimator(const DepthScaleOptions& options)
-    : options_(options),
-      factor_(options.mode == DepthScaleMode::kRaw ? 1.0 : options.global_factor) {}
+    : options_(options), factor_(options.ReferenceFactor()) {}
 
 std::optional<double> DepthScaleEstimator::RobustRatio(
     const std::vector<double>& map_depths, const std::vector<double>& raw_depths) const {

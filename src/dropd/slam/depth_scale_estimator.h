@@ -57,6 +57,10 @@ struct DepthScaleOptions {
   // (simulated DAv2) 10.0 -> 26.9 mm se3 (docs/results.md, stop 18). 0 = never (travel gate only).
   double follow_from_start_relative_sigma = 0.2;
 
+  // The factor on the network's own depth that every mode starts from and the metric reference
+  // (scale anchor, keyframe policy): 1 in raw mode, the user's global_factor otherwise.
+  double ReferenceFactor() const { return mode == DepthScaleMode::kRaw ? 1.0 : global_factor; }
+
   void Check() const;
 };
 

@@ -169,9 +169,8 @@ void SlamSystem::Finish() {
 
 void SlamSystem::AnchorScale() {
   if (depth_is_sensor_ || !options_.scale_anchor.enabled) return;
-  const DepthScaleOptions& depth_scale = options_.tracking.depth_scale;
   // Raw predictions are the metric reference, times the user's calibration if one was given.
-  const double reference = depth_scale.mode == DepthScaleMode::kRaw ? 1.0 : depth_scale.global_factor;
+  const double reference = options_.tracking.depth_scale.ReferenceFactor();
   const MapScaleAnchor anchor(options_.scale_anchor);
   const std::optional<double> scale = anchor.Estimate(*map_, reference);
   if (!scale) {

@@ -16,11 +16,8 @@ bool Tracker::NeedNewKeyFrame(const Frame& frame, int inliers, bool mapper_idle)
   const int ref_tracked =
       reference_keyframe_ ? reference_keyframe_->NumTrackedMapPoints(min_obs) : 0;
   std::optional<double> network_factor;
-  if (options_.close_depth_on_raw && !depth_is_sensor_) {
-    network_factor = options_.depth_scale.mode == DepthScaleMode::kRaw
-                         ? 1.0
-                         : options_.depth_scale.global_factor;
-  }
+  if (options_.close_depth_on_raw && !depth_is_sensor_)
+    network_factor = options_.depth_scale.ReferenceFactor();
   const ClosePointCounts close = CountClosePoints(frame, options_.close_depth, network_factor);
   const bool need_close =
       close.tracked < options_.close_tracked_min && close.untracked > options_.close_untracked_min;
