@@ -35,12 +35,13 @@ keypoints:
     # 640x480 frame) and the same coverage at a budget of 1000; loses the two coarsest octaves
     # (scale range 1.44 instead of 2.07), i.e. some robustness to fast zoom.
     num_levels: 3
-    # Not on (yet): `score_scale: 1.44` (Key.Net's score maps from the image downscaled by 1.44,
-    # each keypoint still a full-resolution one) cuts CPU per frame by a quarter (fr1/xyz ~180 ->
-    # ~135 ms, walking_people ~175 -> ~130 ms) with the same keypoint repeatability. Its accuracy
-    # depends on the back end's metric scale, which moved between two builds of the same day: fr1/xyz
-    # ATE se3 27 -> 35-37 mm with one, 36.5 -> 38.5 mm with the other (sim3 unchanged, ~4.8 mm);
-    # walking_people sim3 2.2 -> 2.2 and 1.9 -> 2.1-2.4 mm (docs/benchmarks.md "2026-12-18, stop 15").
+    # Key.Net's score maps from the image downscaled by 1.44, each keypoint still a
+    # full-resolution one: Key.Net 83 -> 45 ms per fr1/xyz frame, a quarter less CPU per frame,
+    # with the same keypoint repeatability (docs/benchmarks.md "2026-12-18, stop 15"). With
+    # depth_every below, sim3 ATE stays within 5 % on fr1/xyz and walking_people; on loop_room
+    # it is -2 % threaded but +24 % sequential, one run each (docs/benchmarks.md "Depth on every
+    # Nth frame").
+    score_scale: 1.44
 frontend:
   num_threads: 3             # one worker per module (the default; faster than 2 on two cores)
   # YOLO-seg on every third frame only (~225 ms of ~500 ms CPU per frame at 640x640); the two
@@ -49,3 +50,12 @@ frontend:
   # are caught up to two frames late.
   segmentation_every: 3
   carried_mask_growth_px: 8
+  # FastDepth on every third frame only (and on the frames the back end asks for: keyframes, new
+  # maps, weak tracking); the frames between are tracked by reprojection without depth. Saves ~2/3
+  # of FastDepth's ~50 ms per frame. Costs: sim3 ATE +12-17 % summed over the photo suite with
+  # FastDepth (docs/benchmarks.md "Depth on every Nth frame"), and a keyframe may come a frame or
+  # two later than it would with depth on every frame.
+  depth_every: 3
+  # Not on: `async_segmentation: true` (YOLO in the background, masks adopted when ready) gave
+  # +1-3 % FPS here: on two cores the pipeline is CPU-bound, not held up by YOLO's wait
+  # (docs/benchmarks.md "Depth on every Nth frame").

@@ -6,6 +6,7 @@ dropd_add_test_suite(dropd_app_tests
     batch_runner_test.cc
     bench_command_test.cc
     configs_test.cc
+    depth_every_run_test.cc
     dropd_cli.cc
     dynamic_masks_run_test.cc
     eval_command_test.cc

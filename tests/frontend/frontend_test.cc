@@ -5,6 +5,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <atomic>
+#include <chrono>
+#include <future>
 #include <stdexcept>
 
 #include "common/rect_instance.h"
@@ -21,9 +24,11 @@ using perception::Instance;
 // Depth map from a function of the pixel; can fail on demand.
 class FakeDepth : public perception::DepthEstimator {
  public:
-  explicit FakeDepth(std::function<float(int, int)> depth, bool fail = false)
-      : depth_(std::move(depth)), fail_(fail) {}
+  explicit FakeDepth(std::function<float(int, int)> depth, bool fail = false, bool sensor = true,
+                     int* calls = nullptr)
+      : depth_(std::move(depth)), fail_(fail), sensor_(sensor), calls_(calls) {}
   cv::Mat Estimate(const io::InputFrame& frame) override {
+    if (calls_ != nullptr) ++*calls_;
     if (fail_) throw ModelError("fake", "depth network exploded");
     cv::Mat d(frame.image.size(), CV_32FC1);
     for (int v = 0; v < d.rows; ++v) {
@@ -32,11 +37,13 @@ class FakeDepth : public perception::DepthEstimator {
     return d;
   }
   std::string Name() const override { return "fake_depth"; }
-  bool IsSensor() const override { return true; }
+  bool IsSensor() const override { return sensor_; }
 
  private:
   std::function<float(int, int)> depth_;
   bool fail_;
+  bool sensor_;
+  int* calls_;
 };
 
 // One person whose mask is a rectangle.
@@ -96,6 +103,11 @@ struct Setup {
   int carried_mask_growth_px = 4;
   int* segmenter_calls = nullptr;
   bool hold_masked = false;
+  int depth_every = 1;
+  bool depth_sensor = true;
+  int* depth_calls = nullptr;
+  bool async_segmentation = false;
+  std::function<std::unique_ptr<perception::InstanceSegmenter>()> make_segmenter = nullptr;
 };
 
 const cv::Rect kPerson(200, 150, 100, 120);
@@ -107,16 +119,21 @@ std::unique_ptr<Frontend> MakeFrontend(const Setup& s) {
   options.segmentation_every = s.segmentation_every;
   options.carried_mask_growth_px = s.carried_mask_growth_px;
   options.hold_masked_keypoints = s.hold_masked;
+  options.depth_every = s.depth_every;
+  options.async_segmentation = s.async_segmentation;
   std::unique_ptr<perception::KeypointDetector> detector;
   if (s.orb) {
     detector = std::make_unique<perception::OrbDetector>(perception::OrbDetector::Options{});
   } else {
     detector = std::make_unique<GridDetector>();
   }
-  auto depth = std::make_unique<FakeDepth>(
-      [](int u, int v) { return 1.0f + 0.002f * u + 0.001f * v; }, s.depth_fails);
+  auto depth =
+      std::make_unique<FakeDepth>([](int u, int v) { return 1.0f + 0.002f * u + 0.001f * v; },
+                                  s.depth_fails, s.depth_sensor, s.depth_calls);
   std::unique_ptr<perception::InstanceSegmenter> seg;
-  if (s.with_segmenter) {
+  if (s.make_segmenter) {
+    seg = s.make_segmenter();
+  } else if (s.with_segmenter) {
     seg = std::make_unique<FakeSegmenter>(kPerson, s.segmenter_fails, s.segmenter_calls);
   }
   perception::DynamicMaskFilterOptions mask;
@@ -326,6 +343,155 @@ TEST(FrontendTest, CarriedFramesHoldKeypointsWithTheLastSegmentedInstance) {
   }
   // The grown mask removes more than it holds: the ring beyond the labels is dropped.
   EXPECT_GT(carried.num_removed_dynamic, static_cast<int>(carried.held.size()));
+}
+
+// frontend.depth_every: a depth network runs on frames 0, 3, 6, ...; the frames between keep
+// every keypoint, without depth and marked depth_skipped (the back end tracks them and makes no
+// keyframe of them). A request from the back end brings depth forward to the next frame and
+// restarts the count from there; sensor depth is read on every frame.
+TEST(FrontendTest, DepthEveryNFramesSkipsThePredictionBetweenAndHonoursRequests) {
+  int calls = 0;
+  auto frontend = MakeFrontend(
+      {.with_segmenter = false, .depth_every = 3, .depth_sensor = false, .depth_calls = &calls});
+  const io::InputFrame frame = TexturedFrame({640, 480});
+  std::vector<FeatureFrame> out;
+  for (int i = 0; i < 4; ++i) out.push_back(frontend->Process(frame));
+  EXPECT_EQ(calls, 2);
+  for (int i : {0, 3}) {
+    EXPECT_FALSE(out[i].depth_skipped) << i;
+    EXPECT_EQ(out[i].num_without_depth, 0) << i;
+    EXPECT_FALSE(out[i].depth_map.empty()) << i;
+  }
+  for (int i : {1, 2}) {
+    EXPECT_TRUE(out[i].depth_skipped) << i;
+    ASSERT_EQ(out[i].size(), out[0].size()) << i;  // the keypoints are all still there
+    EXPECT_EQ(out[i].num_without_depth, static_cast<int>(out[i].size())) << i;
+    EXPECT_TRUE(out[i].depth_map.empty()) << i;
+    for (double d : out[i].depths) EXPECT_EQ(d, 0.0);
+  }
+  frontend->RequestDepth();  // frame 4 would skip
+  const FeatureFrame requested = frontend->Process(frame);
+  EXPECT_FALSE(requested.depth_skipped);
+  EXPECT_EQ(calls, 3);
+  EXPECT_TRUE(frontend->Process(frame).depth_skipped);  // the count restarts at the request
+  // Sensor depth is never skipped.
+  int sensor_calls = 0;
+  auto sensor =
+      MakeFrontend({.with_segmenter = false, .depth_every = 3, .depth_calls = &sensor_calls});
+  for (int i = 0; i < 3; ++i) EXPECT_FALSE(sensor->Process(frame).depth_skipped);
+  EXPECT_EQ(sensor_calls, 3);
+  for (int bad : {0, 11}) {
+    try {
+      MakeFrontend({.depth_every = bad});
+      ADD_FAILURE() << "depth_every " << bad << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("frontend.depth_every"), std::string::npos);
+    }
+  }
+}
+
+// A failed prediction is retried on the next frame rather than waiting out depth_every.
+TEST(FrontendTest, DepthEveryRetriesAFailedPredictionOnTheNextFrame) {
+  int calls = 0;
+  auto frontend = MakeFrontend({.with_segmenter = false,
+                                .depth_fails = true,
+                                .depth_every = 3,
+                                .depth_sensor = false,
+                                .depth_calls = &calls});
+  const io::InputFrame frame = TexturedFrame({640, 480});
+  for (int i = 0; i < 3; ++i) EXPECT_FALSE(frontend->Process(frame).depth_skipped);
+  EXPECT_EQ(calls, 3);
+}
+
+// A person who walks right by 40 px per frame index, so a mask tells which frame it came from;
+// from call `block_from` on, each call waits for `release` (to hold a segmentation under way).
+class WalkingSegmenter : public perception::InstanceSegmenter {
+ public:
+  WalkingSegmenter(std::atomic<int>* calls, int block_from = 0,
+                   std::shared_future<void> release = {})
+      : calls_(calls), block_from_(block_from), release_(std::move(release)) {}
+  static cv::Rect PersonAt(std::size_t index) {
+    return cv::Rect(60 + 40 * static_cast<int>(index), 150, 100, 120);
+  }
+  std::vector<Instance> Segment(const io::InputFrame& frame) override {
+    const int call = ++*calls_;
+    if (block_from_ > 0 && call >= block_from_) release_.wait();
+    return {testing::RectInstance(frame.image.size(), 0, PersonAt(frame.index))};
+  }
+  std::string Name() const override { return "walking_seg"; }
+
+ private:
+  std::atomic<int>* calls_;
+  int block_from_;
+  std::shared_future<void> release_;
+};
+
+bool Masked(const FeatureFrame& f, const cv::Rect& r) {
+  const cv::Point centre(r.x + r.width / 2, r.y + r.height / 2);
+  return !f.dynamic_mask.empty() && f.dynamic_mask.at<uchar>(centre) != 0;
+}
+
+cv::Mat Dilated(const cv::Mat& mask, int radius) {
+  cv::Mat out;
+  cv::dilate(
+      mask, out,
+      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)));
+  return out;
+}
+
+// Sequential mode: the first frame waits for its own mask; a frame due (every third) starts a
+// segmentation and still uses the older mask, which the next frame replaces; in between the mask
+// grows by carried_mask_growth_px per frame of its age.
+TEST(FrontendTest, BackgroundSegmentationAdoptsEachMaskOnTheNextFrame) {
+  std::atomic<int> calls{0};
+  auto frontend = MakeFrontend(
+      {.segmentation_every = 3,
+       .carried_mask_growth_px = 4,
+       .async_segmentation = true,
+       .make_segmenter = [&calls] { return std::make_unique<WalkingSegmenter>(&calls); }});
+  io::InputFrame frame = TexturedFrame({640, 480});
+  std::vector<FeatureFrame> out;
+  for (std::size_t i = 0; i < 7; ++i) {
+    frame.index = i;
+    out.push_back(frontend->Process(frame));
+  }
+  EXPECT_EQ(calls, 3);  // frames 0, 3 and 6
+  const cv::Rect p0 = WalkingSegmenter::PersonAt(0), p3 = WalkingSegmenter::PersonAt(3);
+  EXPECT_TRUE(Masked(out[0], p0));
+  EXPECT_FALSE(Masked(out[0], p3));
+  EXPECT_EQ(cv::countNonZero(out[1].dynamic_mask != Dilated(out[0].dynamic_mask, 4)), 0);
+  EXPECT_EQ(cv::countNonZero(out[3].dynamic_mask != Dilated(out[0].dynamic_mask, 12)), 0);
+  EXPECT_TRUE(Masked(out[4], p3));
+  EXPECT_FALSE(Masked(out[4], p0));
+  EXPECT_GT(out[4].num_removed_dynamic, 0);
+}
+
+// Threaded: while a segmentation is under way the next frames do not wait for it; they use the
+// last finished mask, grown, and start no second one. Destroying the front end waits for it.
+TEST(FrontendTest, BackgroundSegmentationDoesNotHoldUpTheFramesBehindIt) {
+  std::atomic<int> calls{0};
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  auto frontend = MakeFrontend(
+      {.threads = 3,
+       .carried_mask_growth_px = 4,
+       .async_segmentation = true,
+       .make_segmenter = [&] { return std::make_unique<WalkingSegmenter>(&calls, 2, released); }});
+  io::InputFrame frame = TexturedFrame({640, 480});
+  const FeatureFrame first = frontend->Process(frame);  // index 7: waits for its own mask
+  ASSERT_TRUE(Masked(first, WalkingSegmenter::PersonAt(7)));
+  for (int age = 1; age <= 2; ++age) {
+    frame.index = 7 + static_cast<std::size_t>(age);
+    auto processed = std::async(std::launch::async, [&] { return frontend->Process(frame); });
+    ASSERT_EQ(processed.wait_for(std::chrono::seconds(20)), std::future_status::ready)
+        << "frame " << frame.index << " waited for the segmentation under way";
+    const FeatureFrame f = processed.get();
+    EXPECT_EQ(cv::countNonZero(f.dynamic_mask != Dilated(first.dynamic_mask, 4 * age)), 0);
+  }
+  EXPECT_EQ(calls, 2);  // the one under way, started on frame 8; none while it runs
+  release.set_value();
+  frontend.reset();
+  EXPECT_EQ(calls, 2);
 }
 
 }  // namespace

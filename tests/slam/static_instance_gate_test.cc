@@ -64,8 +64,15 @@ class StaticInstanceGateTest : public ::testing::Test {
 
   // Admits and updates frame t; returns how many keypoints were released.
   int Step(StaticInstanceGate* gate, int t, const Vec3d& shift, bool margin = false,
-           StaticInstanceVerdicts* verdicts = nullptr, const std::vector<MapPoint*>& points = {}) {
-    const frontend::HeldKeypoints held = Held(t, shift, margin);
+           StaticInstanceVerdicts* verdicts = nullptr, const std::vector<MapPoint*>& points = {},
+           bool without_depth = false, bool marked_skipped = true) {
+    frontend::HeldKeypoints held = Held(t, shift, margin);
+    if (without_depth) {
+      // A frame the front end gave no depth (frontend.depth_every), or, unmarked, one whose
+      // prediction failed.
+      held.depths.assign(held.size(), 0.0);
+      held.depth_skipped = marked_skipped;
+    }
     const std::vector<int> released = gate->Admit(held);
     std::vector<MapPoint*> slots(released.size(), nullptr);
     for (std::size_t r = 0; r < released.size() && r < points.size(); ++r) slots[r] = points[r];
@@ -170,6 +177,42 @@ TEST_F(StaticInstanceGateTest, ALostFrameStartsTheVerificationAgain) {
     gate.Update(held, std::nullopt, 1.0, std::vector<MapPoint*>(kPoints, nullptr), &map_);
   }
   EXPECT_EQ(Step(&gate, 11, Vec3d::Zero()), 0);
+}
+
+// frontend.depth_every 2: every other frame has no depth. Those frames measure nothing, so the
+// standing person is still released (the verification counts only frames with depth, so it takes
+// longer) and stays released through them; a person who walks is still caught on the next frame
+// with depth. Unmarked depth-less frames (failed predictions) restart the tracks instead, and the
+// person is never released: the mark is what keeps the gate working.
+TEST_F(StaticInstanceGateTest, FramesWithoutEstimatedDepthNeitherVoteNorForget) {
+  StaticInstanceGate gate(options_, camera_, pyramid_);
+  int first_release = -1;
+  for (int t = 0; t < 31; ++t) {
+    const bool skipped = t % 2 == 1;
+    const int released = Step(&gate, t, Vec3d::Zero(), false, nullptr, {}, skipped);
+    if (released > 0 && first_release < 0) first_release = t;
+    if (first_release >= 0) {
+      EXPECT_EQ(released, kPoints) << "frame " << t;
+    }
+  }
+  EXPECT_GT(first_release, options_.min_track_frames - 1 + options_.min_static_frames);
+  EXPECT_LT(first_release, 20);
+  // Walking from frame 31 (skipped) at 3 cm per frame: frame 31 keeps the release, frame 32
+  // (with depth) revokes it, and frame 33 keeps nothing.
+  StaticInstanceVerdicts v;
+  const auto walked = [](int t) { return Vec3d(-0.03 * (t - 30), 0.0, 0.0); };
+  EXPECT_EQ(Step(&gate, 31, walked(31), false, &v, {}, true), kPoints);
+  EXPECT_EQ(v.revoked_instances, 0);
+  Step(&gate, 32, walked(32), false, &v);
+  EXPECT_EQ(v.revoked_instances, 1);
+  EXPECT_EQ(Step(&gate, 33, walked(33), false, &v, {}, true), 0);
+
+  StaticInstanceGate unmarked(options_, camera_, pyramid_);
+  int released = 0;
+  for (int t = 0; t < 30; ++t) {
+    released += Step(&unmarked, t, Vec3d::Zero(), false, nullptr, {}, t % 2 == 1, false);
+  }
+  EXPECT_EQ(released, 0);
 }
 
 TEST_F(StaticInstanceGateTest, WithReleasedAppendsTheHeldKeypointsAfterTheFramesOwn) {

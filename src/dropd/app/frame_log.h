@@ -28,6 +28,7 @@ struct FrameLog {
   int kept_static_instance = 0;
   int culled_instance_points = 0;
   int without_depth = 0;
+  bool depth_skipped = false;  // no depth estimated for this frame (frontend.depth_every)
   int matches = 0;
   int inliers = 0;
   bool keyframe = false;

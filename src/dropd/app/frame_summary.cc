@@ -9,6 +9,7 @@ void FrameSummary::Add(const FrameLog& f) {
   weak_ += f.state == "weak";
   lost_ += f.state == "lost" || f.state == "not_initialized";
   keyframes_inserted_ += f.keyframe;
+  depth_frames_ += f.error.empty() && !f.depth_skipped;
   dropped_by_class_ += f.removed_dynamic;
   dropped_by_geometry_ += f.dropped_geometry;
   culled_map_points_ += f.culled_dynamic_points;

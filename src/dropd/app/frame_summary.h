@@ -24,6 +24,8 @@ class FrameSummary {
   int unusable() const { return unusable_; }  // could not be read or did not fit the camera
   const std::string& first_error() const { return first_error_; }
   int keyframes_inserted() const { return keyframes_inserted_; }
+  // Usable frames the front end estimated depth for (all of them unless frontend.depth_every).
+  int depth_frames() const { return depth_frames_; }
   long dropped_by_class() const { return dropped_by_class_; }
   long dropped_by_geometry() const { return dropped_by_geometry_; }
   long culled_map_points() const { return culled_map_points_; }
@@ -34,6 +36,7 @@ class FrameSummary {
  private:
   std::size_t frames_ = 0;
   int tracked_ = 0, weak_ = 0, lost_ = 0, unusable_ = 0, keyframes_inserted_ = 0;
+  int depth_frames_ = 0;
   std::string first_error_;
   long dropped_by_class_ = 0, dropped_by_geometry_ = 0, culled_map_points_ = 0;
   long kept_static_instance_ = 0, culled_instance_points_ = 0;

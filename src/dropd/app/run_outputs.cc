@@ -59,7 +59,8 @@ nlohmann::json FrameCounts(const FrameSummary& frames) {
                       {"weak_frames", frames.weak()},
                       {"lost_frames", frames.lost()},
                       {"unusable_frames", frames.unusable()},
-                      {"keyframes_inserted", frames.keyframes_inserted()}};
+                      {"keyframes_inserted", frames.keyframes_inserted()},
+                      {"depth_frames", frames.depth_frames()}};
   if (frames.unusable() > 0) m["first_frame_error"] = frames.first_error();
   // Keypoints summed over frames: inside a class mask (and not kept), flagged by the motion check,
   // and class-masked but kept because their instance was measured static.

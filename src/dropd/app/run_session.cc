@@ -34,9 +34,11 @@ FrameLog Track(Pipeline& pipeline, const Processed& item, const RunHooks& hooks)
   log.keypoints = static_cast<int>(item.features.size());
   log.removed_dynamic = item.features.num_removed_dynamic;
   log.without_depth = item.features.num_without_depth;
+  log.depth_skipped = item.features.depth_skipped;
   log.timings_ms = item.features.timings_ms;
   log.error = item.features.error;
   const slam::TrackingResult result = pipeline.slam().Track(item.features);
+  if (result.wants_depth) pipeline.frontend().RequestDepth();
   if (hooks.tracked) hooks.tracked(item.features, result);
   log.state = slam::TrackingStateName(result.state);
   log.method = result.method;

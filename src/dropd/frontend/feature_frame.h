@@ -33,6 +33,9 @@ struct FeatureFrame {
   // What the back end needs to know about the depth source (for sigma_d and scale handling).
   bool depth_is_sensor = false;
   std::string depth_source;
+  // The front end did not run the depth network on this frame (Frontend::Options::depth_every):
+  // every depth is 0 by choice, not because the prediction failed.
+  bool depth_skipped = false;
 
   cv::Mat gray;          // CV_8UC1 raw image, kept for relocalisation/visualisation; may be empty
   cv::Mat color;         // CV_8UC3 BGR, for map point colours and reports; may be empty

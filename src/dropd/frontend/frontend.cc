@@ -15,6 +15,9 @@ namespace dropd::frontend {
 namespace {
 // Bounds of the carried-mask options: beyond them a mask would be stale or cover the image.
 constexpr int kMaxSegmentationEvery = 1000;
+// Beyond this many frames without depth a keyframe would wait too long (a third of a second at
+// 30 Hz for 10).
+constexpr int kMaxDepthEvery = 10;
 constexpr int kMaxMaskGrowthPx = 200;
 
 // The descriptor rows of the keypoints `rows`, in that order.
@@ -32,6 +35,7 @@ struct Frontend::ModuleOutputs {
   cv::Mat depth;
   std::string depth_error;
   bool depth_missing = false;  // a sensor-depth run and this frame has no depth map
+  bool depth_skipped = false;  // not estimated on this frame (Options::depth_every)
   double depth_ms = 0.0;
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;
@@ -48,12 +52,28 @@ void Frontend::Options::Check() const {
   CheckIntRange("keypoints.budget", feature_budget, 1, kMaxFeatureBudget);
   CheckIntRange("frontend.segmentation_every", segmentation_every, 1, kMaxSegmentationEvery);
   CheckIntRange("frontend.carried_mask_growth_px", carried_mask_growth_px, 0, kMaxMaskGrowthPx);
+  CheckIntRange("frontend.depth_every", depth_every, 1, kMaxDepthEvery);
   depth_lookup.Check();
   descriptor.Check();
 }
 
 bool Frontend::SegmentThisFrame() const {
   return frames_since_mask_ < 0 || frames_since_mask_ + 1 >= options_.segmentation_every;
+}
+
+bool Frontend::EstimateDepthThisFrame() {
+  const bool requested = depth_requested_.exchange(false);
+  if (options_.depth_every <= 1 || depth_->IsSensor()) return true;
+  return requested || frames_since_depth_ < 0 || frames_since_depth_ + 1 >= options_.depth_every;
+}
+
+void Frontend::RecordDepth(const ModuleOutputs& out, bool estimated) {
+  if (!estimated) {
+    ++frames_since_depth_;
+  } else {
+    // A failed or empty prediction is retried on the next frame.
+    frames_since_depth_ = out.depth_error.empty() && !out.depth.empty() ? 0 : -1;
+  }
 }
 
 void Frontend::RecordMask(const ModuleOutputs& out) {
@@ -67,13 +87,65 @@ void Frontend::RecordMask(const ModuleOutputs& out) {
 
 cv::Mat Frontend::CarriedMask() {
   ++frames_since_mask_;
-  const int radius = options_.carried_mask_growth_px * frames_since_mask_;
+  return GrownMask(frames_since_mask_);
+}
+
+cv::Mat Frontend::GrownMask(int age) const {
+  const int radius = options_.carried_mask_growth_px * age;
   if (radius == 0 || cv::countNonZero(last_mask_) == 0) return last_mask_.clone();
   cv::Mat grown;
   const cv::Mat kernel =
       cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
   cv::dilate(last_mask_, grown, kernel);
   return grown;
+}
+
+SegmentationResult Frontend::SegmentFrame(const io::InputFrame& frame) {
+  const Stopwatch watch;
+  SegmentationResult result;
+  result.frame_index = frame.index;
+  try {
+    const std::vector<perception::Instance> instances = segmenter_->Segment(frame);
+    result.mask = mask_filter_.BuildMask(instances, frame.image.size());
+    if (options_.hold_masked_keypoints) {
+      result.labels = labeler_.Build(instances, frame.image.size());
+    }
+  } catch (const std::exception& e) {
+    result.error = e.what();
+    result.mask.release();
+    result.labels = InstanceLabels();
+  }
+  result.ms = watch.ElapsedMs();
+  return result;
+}
+
+void Frontend::AdoptMask(SegmentationResult&& result, ModuleOutputs* out) {
+  out->segmentation_ms += result.ms;  // the segmenter's cost, counted on the frame that adopts it
+  if (!result.error.empty()) out->segmentation_error = result.error;
+  has_mask_ = result.ok();
+  last_mask_ = has_mask_ ? std::move(result.mask) : cv::Mat();
+  last_labels_ = has_mask_ ? std::move(result.labels) : InstanceLabels();
+  mask_index_ = result.frame_index;
+}
+
+void Frontend::SegmentInBackground(const io::InputFrame& frame, ModuleOutputs* out) {
+  const Stopwatch watch;
+  out->segmentation_ms = 0.0;
+  if (auto done = background_->TakeIfDone()) AdoptMask(std::move(*done), out);
+  const bool due =
+      !has_mask_ || !last_start_ || frame.index >= *last_start_ + options_.segmentation_every;
+  if (due && !background_->busy()) {
+    background_->Start(frame);
+    last_start_ = frame.index;
+  }
+  // Without a usable mask people would pass unmasked: wait for the one under way instead.
+  if (!has_mask_ && background_->busy()) AdoptMask(std::move(*background_->Wait()), out);
+  if (has_mask_) {
+    const int age = frame.index > mask_index_ ? static_cast<int>(frame.index - mask_index_) : 0;
+    out->mask = GrownMask(age);
+    out->labels = last_labels_;
+  }
+  out->segmentation_ms += watch.ElapsedMs();
 }
 
 Frontend::Frontend(const PinholeCamera& camera, std::unique_ptr<perception::DepthEstimator> depth,
@@ -95,11 +167,20 @@ Frontend::Frontend(const PinholeCamera& camera, std::unique_ptr<perception::Dept
   if (!detector_)
     throw ConfigError("keypoints.detector", "the front end needs a keypoint detector");
   pool_ = std::make_unique<ThreadPool>(options_.num_threads);
+  if (segmenter_ && options_.async_segmentation) {
+    background_ = std::make_unique<BackgroundSegmentation>(
+        pool_.get(), [this](const io::InputFrame& f) { return SegmentFrame(f); });
+    spdlog::info("front end: segmentation in the background, masks carried until the next one");
+  }
   spdlog::info("front end: depth '{}'{}, keypoints '{}' (budget {}), segmentation '{}', {} threads",
                depth_->Name(), depth_->IsSensor() ? " (sensor)" : "", detector_->Name(),
                options_.feature_budget, segmenter_ ? segmenter_->Name() : "none",
                options_.num_threads);
   if (!segmenter_) spdlog::warn("front end: no segmenter, keypoints on dynamic objects are kept");
+  if (options_.depth_every > 1 && !depth_->IsSensor()) {
+    spdlog::info("front end: depth on every {} frames (and where the back end asks for it)",
+                 options_.depth_every);
+  }
 }
 
 Frontend::~Frontend() = default;
@@ -119,19 +200,11 @@ void Frontend::RunModules(const io::InputFrame& frame, const cv::Mat& gray, Modu
     out->depth_ms = watch.ElapsedMs();
   };
   const auto segmentation_task = [&] {
-    const Stopwatch watch;
-    try {
-      const std::vector<perception::Instance> instances = segmenter_->Segment(frame);
-      out->mask = mask_filter_.BuildMask(instances, frame.image.size());
-      if (options_.hold_masked_keypoints) {
-        out->labels = labeler_.Build(instances, frame.image.size());
-      }
-    } catch (const std::exception& e) {
-      out->segmentation_error = e.what();
-      out->mask.release();
-      out->labels = InstanceLabels();
-    }
-    out->segmentation_ms = watch.ElapsedMs();
+    SegmentationResult r = SegmentFrame(frame);
+    out->mask = std::move(r.mask);
+    out->labels = std::move(r.labels);
+    out->segmentation_error = std::move(r.error);
+    out->segmentation_ms = r.ms;
   };
   const auto keypoint_task = [&] {
     const Stopwatch watch;
@@ -143,8 +216,10 @@ void Frontend::RunModules(const io::InputFrame& frame, const cv::Mat& gray, Modu
   };
   // Submission order is the execution order in sequential mode.
   std::vector<std::future<void>> running;
-  const bool segment = segmenter_ && SegmentThisFrame();
-  if (segment) {
+  const bool segment = segmenter_ && !background_ && SegmentThisFrame();
+  if (background_) {
+    SegmentInBackground(frame, out);
+  } else if (segment) {
     running.push_back(pool_->Submit(segmentation_task));
   } else if (segmenter_) {
     const Stopwatch watch;
@@ -155,11 +230,14 @@ void Frontend::RunModules(const io::InputFrame& frame, const cv::Mat& gray, Modu
     out->labels = last_labels_;
     out->segmentation_ms = watch.ElapsedMs();
   }
-  running.push_back(pool_->Submit(depth_task));
+  const bool estimate_depth = EstimateDepthThisFrame();
+  out->depth_skipped = !estimate_depth;
+  if (estimate_depth) running.push_back(pool_->Submit(depth_task));
   running.push_back(pool_->Submit(keypoint_task));
   for (auto& f : running) f.wait();  // every task must finish before *out or the frame go away
   for (auto& f : running) f.get();   // rethrows a keypoint failure, which is not recoverable
   if (segment) RecordMask(*out);
+  RecordDepth(*out, estimate_depth);
 }
 
 void Frontend::Fuse(ModuleOutputs&& m, FeatureFrame* out) const {
@@ -189,7 +267,9 @@ void Frontend::Fuse(ModuleOutputs&& m, FeatureFrame* out) const {
     if (depth <= 0.0) ++out->num_without_depth;
     rows.push_back(static_cast<int>(i));
   }
+  out->depth_skipped = m.depth_skipped;
   if (!out->held.empty()) {
+    out->held.depth_skipped = m.depth_skipped;
     out->held.instance_classes = m.labels.classes;
     out->held.descriptors = GatherDescriptors(m.descriptors, held_rows);
   }

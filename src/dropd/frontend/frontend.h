@@ -13,11 +13,14 @@
 // num_threads == 0 every module runs on the calling thread in a fixed order: the deterministic
 // sequential mode tests use; the modules are independent, so threaded runs give the same output.
 
+#include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "dropd/core/pinhole_camera.h"
 #include "dropd/core/thread_pool.h"
+#include "dropd/frontend/background_segmentation.h"
 #include "dropd/frontend/depth_sampler.h"
 #include "dropd/frontend/feature_frame.h"
 #include "dropd/frontend/instance_labeler.h"
@@ -49,6 +52,21 @@ class Frontend {
     // largest cost with the shipped 640x640 YOLO (docs/benchmarks.md).
     int segmentation_every = 1;
     int carried_mask_growth_px = 4;
+    // Segment in the background (BackgroundSegmentation): a frame due for segmentation hands a
+    // copy to a worker and goes on with the last finished mask, grown by carried_mask_growth_px
+    // per frame of its age, as the frames between do; a later frame adopts the new mask when it
+    // is done. Takes the segmenter off the per-frame critical path (its cost still counts on the
+    // two cores). Without any usable mask (the first frame, or after a failure) the frame waits
+    // for its own. Threaded results depend on timing; the sequential mode adopts frame k's mask
+    // on frame k + 1.
+    bool async_segmentation = false;
+    // Run a depth network on every this many frames (1 = every frame, the paper's pipeline). The
+    // frames between keep their keypoints without depth (FeatureFrame::depth_skipped): tracking
+    // them against the map needs no depth, and the back end makes keyframes only from frames with
+    // depth, asking for the next frame's depth when it wants one (RequestDepth). Saves the
+    // network's cost on the skipped frames (FastDepth is a third of the front end's CPU with
+    // the fast settings, docs/benchmarks.md). Sensor depth is read on every frame.
+    int depth_every = 1;
     // Keep the keypoints the class masks drop, with their instance, in FeatureFrame::held for the
     // back end's static-instance check (slam.static_instances, which sets this): a person who is
     // measured static keeps its features. Only segmented frames hold keypoints; a carried mask
@@ -73,6 +91,10 @@ class Frontend {
   // Not reentrant: frames are processed one at a time (modules keep per-frame scratch state).
   // Throws InputError for an image that is neither 8-bit BGR nor grayscale.
   FeatureFrame Process(const io::InputFrame& frame);
+  // The back end wants depth on the next frame Process() starts (a keyframe or a new map is due,
+  // or tracking is weak); thread-safe, may be called while Process() runs. No-op when depth runs
+  // on every frame.
+  void RequestDepth() { depth_requested_.store(true); }
 
   const PinholeCamera& camera() const { return camera_; }
   const Options& options() const { return options_; }
@@ -87,8 +109,18 @@ class Frontend {
   // Appends masked keypoint i to frame->held when it lies on a labelled dynamic instance.
   bool Hold(const ModuleOutputs& modules, std::size_t i, FeatureFrame* frame) const;
   bool SegmentThisFrame() const;
+  // Whether the depth module runs on this frame (depth_every); consumes a pending request.
+  bool EstimateDepthThisFrame();
+  void RecordDepth(const ModuleOutputs& out, bool estimated);
   void RecordMask(const ModuleOutputs& out);
   cv::Mat CarriedMask();
+  // last_mask_ dilated for `age` frames of growth.
+  cv::Mat GrownMask(int age) const;
+  // The segmenter's answer for one frame; never throws (failures go to the result's error).
+  SegmentationResult SegmentFrame(const io::InputFrame& frame);
+  // Options::async_segmentation: adopts a finished mask, starts the next, fills out's mask.
+  void SegmentInBackground(const io::InputFrame& frame, ModuleOutputs* out);
+  void AdoptMask(SegmentationResult&& result, ModuleOutputs* out);
 
   PinholeCamera camera_;
   std::unique_ptr<perception::DepthEstimator> depth_;
@@ -104,6 +136,14 @@ class Frontend {
   cv::Mat last_mask_;           // the last segmented dynamic mask (segmentation_every > 1)
   InstanceLabels last_labels_;  // and its instance labels (hold_masked_keypoints)
   int frames_since_mask_ = -1;  // frames since last_mask_ was segmented; -1 = none usable
+  int frames_since_depth_ = -1;  // frames since depth was last estimated; -1 = none usable
+  std::atomic<bool> depth_requested_{false};
+  // Options::async_segmentation only. Declared last: destroyed first, waiting for its task, which
+  // uses the segmenter and the mask filter above.
+  bool has_mask_ = false;                  // last_mask_ is usable
+  std::size_t mask_index_ = 0;             // the input index of the frame last_mask_ came from
+  std::optional<std::size_t> last_start_;  // the input index of the last frame sent to segment
+  std::unique_ptr<BackgroundSegmentation> background_;
 };
 
 }  // namespace dropd::frontend

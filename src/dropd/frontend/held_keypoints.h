@@ -28,6 +28,9 @@ struct HeldKeypoints {
   std::vector<bool> shared;             // another instance's dilated mask covers it too
 
   std::vector<int> instance_classes;  // COCO class id of each dynamic instance of the frame
+  // No depth was estimated for this frame (Frontend::Options::depth_every): the gate neither
+  // votes nor forgets its tracks on it.
+  bool depth_skipped = false;
 
   std::size_t size() const { return keypoints.size(); }
   bool empty() const { return keypoints.empty(); }

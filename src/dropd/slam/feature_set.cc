@@ -35,6 +35,7 @@ std::shared_ptr<const FeatureSet> FeatureSet::FromFeatureFrame(const frontend::F
   set->depths = frame.depths.size() == n ? frame.depths : std::vector<double>(n, 0.0);
   set->descriptors.resize(n);
   set->grid = FeatureGrid(set->keypoints, camera.width(), camera.height(), grid_cell_px);
+  set->depth_skipped = frame.depth_skipped;
   return set;
 }
 
@@ -51,6 +52,7 @@ std::shared_ptr<const FeatureSet> FeatureSet::Subset(const std::vector<int>& kee
     set->colors.push_back(colors[i]);
   }
   set->grid = FeatureGrid(set->keypoints, width, height, grid.cell_size());
+  set->depth_skipped = depth_skipped;
   return set;
 }
 

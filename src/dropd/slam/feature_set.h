@@ -25,6 +25,9 @@ struct FeatureSet {
   std::vector<double> depths;  // metres as measured, 0 = none
   std::vector<cv::Vec3b> colors;
   FeatureGrid grid;
+  // No depth was estimated for this image (frontend.depth_every): it is tracked but never becomes
+  // a keyframe or starts a map.
+  bool depth_skipped = false;
 
   std::size_t size() const { return keypoints.size(); }
   // Indices of keypoints within `radius` px of (x, y); levels outside [min_level, max_level] are

@@ -185,6 +185,7 @@ StaticInstanceVerdicts StaticInstanceGate::Update(const frontend::HeldKeypoints&
     points_.clear();
     return verdicts;
   }
+  if (held.depth_skipped) return Carry(held, released_points);
   const std::size_t instances = identities_.size();
   std::vector<int> votes(instances, 0), consistent(instances, 0);
   CountVotes(held, *T_world_cam, depth_scale, &votes, &consistent);
@@ -219,6 +220,26 @@ StaticInstanceVerdicts StaticInstanceGate::Update(const frontend::HeldKeypoints&
   return verdicts;
 }
 
+StaticInstanceVerdicts StaticInstanceGate::Carry(const frontend::HeldKeypoints& held,
+                                                 const std::vector<MapPoint*>& released_points) {
+  RecordReleasedPoints(held, released_points);
+  StaticInstanceVerdicts verdicts;
+  std::map<int, int> static_frames;
+  std::map<int, std::vector<MapPoint*>> points;
+  for (std::size_t k = 0; k < identities_.size(); ++k) {
+    const int id = identities_[k];
+    verdicts.static_instances += released_[k];
+    if (const auto it = static_frames_.find(id); it != static_frames_.end())
+      static_frames[id] = it->second;
+    if (const auto it = points_.find(id); it != points_.end()) points[id] = std::move(it->second);
+  }
+  static_frames_ = std::move(static_frames);
+  points_ = std::move(points);
+  previous_ = std::move(current_);  // Admit copied the matched tracks' history
+  current_.clear();
+  return verdicts;
+}
+
 frontend::FeatureFrame StaticInstanceGate::WithReleased(const frontend::FeatureFrame& frame,
                                                         const std::vector<int>& released) {
   // Only what FeatureSet::FromFeatureFrame reads.
@@ -229,6 +250,7 @@ frontend::FeatureFrame StaticInstanceGate::WithReleased(const frontend::FeatureF
   merged.keypoints = frame.keypoints;
   merged.undistorted = frame.undistorted;
   merged.depths = frame.depths;
+  merged.depth_skipped = frame.depth_skipped;
   merged.descriptors = frame.descriptors.clone();
   const frontend::HeldKeypoints& held = frame.held;
   for (int j : released) {

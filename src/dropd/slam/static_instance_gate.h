@@ -126,6 +126,10 @@ class StaticInstanceGate {
   void CountVotes(const frontend::HeldKeypoints& held, const Rigid3d& T_world_cam,
                   double depth_scale, std::vector<int>* votes, std::vector<int>* consistent);
   // Adds the map points of the admitted frame's released keypoints to their identity's record.
+  // A frame without depth (HeldKeypoints::depth_skipped) measures nothing: every instance seen
+  // keeps its standing, its points and its tracks' history.
+  StaticInstanceVerdicts Carry(const frontend::HeldKeypoints& held,
+                               const std::vector<MapPoint*>& released_points);
   void RecordReleasedPoints(const frontend::HeldKeypoints& held,
                             const std::vector<MapPoint*>& released_points);
   int Cull(int identity, Map* map);

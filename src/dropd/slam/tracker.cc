@@ -131,7 +131,13 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
                       ? std::optional<Rigid3d>(frame.T_cam_world * last_frame_.T_cam_world.Inverse())
                       : std::nullopt;
       if (!options_.localization_only && NeedNewKeyFrame(frame, inliers, mapper_idle)) {
-        result.new_keyframe = CreateKeyFrame(frame);
+        // A keyframe's new points come from depth: without it the next frame with depth is
+        // taken instead, and the front end is asked for that.
+        if (frame.features->depth_skipped) {
+          result.wants_depth = true;
+        } else {
+          result.new_keyframe = CreateKeyFrame(frame);
+        }
       }
     } else {
       velocity_.reset();
@@ -149,6 +155,8 @@ TrackingResult Tracker::Track(std::shared_ptr<const FeatureSet> features, std::s
     }
   }
   result.state = state_;
+  // Weak, lost or not started: recovery and a new map go better with depth.
+  if (state_ != TrackingState::kOk) result.wants_depth = true;
   result.matches = frame.NumMatches();
   result.depth_scale = depth_scale_.Prediction();
   result.depth_sigma_factor = reliability_.FrameFactor();

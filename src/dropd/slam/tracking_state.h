@@ -38,6 +38,9 @@ struct TrackingResult {
   // because a released instance started to move.
   std::vector<int> kept_instance_keypoints;
   int culled_instance_points = 0;
+  // The back end wants depth on its next frame (frontend.depth_every > 1): a keyframe was due on
+  // this frame, which had none, or tracking is not ok.
+  bool wants_depth = false;
 
   bool tracked() const { return state == TrackingState::kOk || state == TrackingState::kWeak; }
   int kept_static_instance() const { return static_cast<int>(kept_instance_keypoints.size()); }

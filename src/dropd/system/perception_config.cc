@@ -124,6 +124,8 @@ void ReadFrontend(const YamlReader& y, RunConfig* c) {
   y.Read("frontend.max_neighbour_ratio", &f.depth_lookup.max_neighbour_ratio);
   y.Read("frontend.segmentation_every", &f.segmentation_every);
   y.Read("frontend.carried_mask_growth_px", &f.carried_mask_growth_px);
+  y.Read("frontend.async_segmentation", &f.async_segmentation);
+  y.Read("frontend.depth_every", &f.depth_every);
 }
 
 }  // namespace

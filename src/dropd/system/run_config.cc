@@ -112,7 +112,9 @@ nlohmann::json RunConfigToJson(const RunConfig& c) {
                   {"dilation_radius_px", c.masking.dilation_radius_px}};
   j["frontend"] = {{"num_threads", c.frontend.num_threads},
                    {"segmentation_every", c.frontend.segmentation_every},
-                   {"carried_mask_growth_px", c.frontend.carried_mask_growth_px}};
+                   {"carried_mask_growth_px", c.frontend.carried_mask_growth_px},
+                   {"async_segmentation", c.frontend.async_segmentation},
+                   {"depth_every", c.frontend.depth_every}};
   const auto& s = c.slam;
   j["slam"] = {{"threaded", s.threaded},
                {"depth_scale_mode", slam::DepthScaleModeName(s.tracking.depth_scale.mode)},

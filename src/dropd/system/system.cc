@@ -132,6 +132,7 @@ TrackResult System::Track(const cv::Mat& bgr, const cv::Mat* depth, double times
   }
   const frontend::FeatureFrame features = pipeline_->frontend().Process(input);
   const slam::TrackingResult tracked = pipeline_->slam().Track(features);
+  if (tracked.wants_depth) pipeline_->frontend().RequestDepth();
   ++next_index_;
   last_timestamp_ = timestamp;
   state_ = tracked.state;
