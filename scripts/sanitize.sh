@@ -14,8 +14,8 @@
 #  * the long end-to-end runs (each 4-80 s in the release build): under ASan + UBSan + coverage at
 #    -O1, Eigen/Ceres-heavy code runs about 100x slower and a 4 s release test passed 600 s
 #    (measured 2026-12-17); also the Slurm cluster, speed-benchmark, live-run and model-resize runs
-#    (2026-12-18), the motion-check and streamed-run-output runs (stop 13). Every layer keeps its
-#    unit and short end-to-end tests in the run.
+#    (2026-12-18), the motion-check and streamed-run-output runs (stop 13), the depth_every run
+#    (2026-12-25). Every layer keeps its unit and short end-to-end tests in the run.
 # SANITIZE_BUDGET_S=N stops the test run after N seconds (ctest killed, exit 124), so CI cannot
 # overrun its time limit on a slow machine.
 # For a g++ sanitizer build instead: BUILD_DIR=build-asan scripts/build.sh -DDROPD_SANITIZE=ON.
@@ -33,7 +33,7 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_stri
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 cd "$BUILD_DIR"
-default_exclude='NeedsALibtorchBuild|StructuredDepthTest|StructuredDepthRunTest|MotionCheckRunTest|RunOutputsTest|LoopCloserTest\.(VerifiedLoop|PlantedFalse)|SlamSystemTest|MultiMapTest|DemoCommandTest|PhotoPlaceRecognitionTest|SuiteBenchmarkTest\.TinySuite|DynamicMasksRunTest|RelocalisationTest|ReportRunTest|BenchCommandTest\.TumBench|BatchCommandTest|ImageFolderRunTest|InstallTest|PythonTest|ViewerRunTest|SpeedBenchmarkTest\.(RunsTwo|RealModels)|LiveRunTest\.(SlowTracking|Cli)|SlurmBatchCommandTest|YoloResizerTest\.(InMemory|EqualsThePython)|SystemTest\.(TracksTheSequence|SequentialRuns|SavedMaps)'
+default_exclude='NeedsALibtorchBuild|StructuredDepthTest|StructuredDepthRunTest|MotionCheckRunTest|RunOutputsTest|LoopCloserTest\.(VerifiedLoop|PlantedFalse)|SlamSystemTest|MultiMapTest|DemoCommandTest|PhotoPlaceRecognitionTest|SuiteBenchmarkTest\.TinySuite|DynamicMasksRunTest|RelocalisationTest|ReportRunTest|BenchCommandTest\.TumBench|BatchCommandTest|ImageFolderRunTest|InstallTest|PythonTest|ViewerRunTest|SpeedBenchmarkTest\.(RunsTwo|RealModels)|LiveRunTest\.(SlowTracking|Cli)|SlurmBatchCommandTest|DepthEveryRunTest|YoloResizerTest\.(InMemory|EqualsThePython)|SystemTest\.(TracksTheSequence|SequentialRuns|SavedMaps)'
 budget=()
 if [ -n "${SANITIZE_BUDGET_S:-}" ]; then budget=(timeout --signal=TERM "$SANITIZE_BUDGET_S"); fi
 set +e
