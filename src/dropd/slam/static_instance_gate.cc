@@ -209,10 +209,7 @@ StaticInstanceVerdicts StaticInstanceGate::Update(const frontend::HeldKeypoints&
     }
   }
   // Identities not seen in this frame are forgotten: a person who comes back is verified again.
-  static_frames_ = std::move(static_frames);
-  points_ = std::move(points);
-  previous_ = std::move(current_);
-  current_.clear();
+  EndFrame(std::move(static_frames), std::move(points));
   if (verdicts.revoked_instances > 0) {
     spdlog::debug("static instances: {} released instance(s) moved, {} map points culled",
                   verdicts.revoked_instances, verdicts.culled_points);
@@ -233,11 +230,16 @@ StaticInstanceVerdicts StaticInstanceGate::Carry(const frontend::HeldKeypoints& 
       static_frames[id] = it->second;
     if (const auto it = points_.find(id); it != points_.end()) points[id] = std::move(it->second);
   }
+  EndFrame(std::move(static_frames), std::move(points));
+  return verdicts;
+}
+
+void StaticInstanceGate::EndFrame(std::map<int, int>&& static_frames,
+                                  std::map<int, std::vector<MapPoint*>>&& points) {
   static_frames_ = std::move(static_frames);
   points_ = std::move(points);
   previous_ = std::move(current_);  // Admit copied the matched tracks' history
   current_.clear();
-  return verdicts;
 }
 
 frontend::FeatureFrame StaticInstanceGate::WithReleased(const frontend::FeatureFrame& frame,

@@ -125,11 +125,14 @@ class StaticInstanceGate {
   // the frame's world point.
   void CountVotes(const frontend::HeldKeypoints& held, const Rigid3d& T_world_cam,
                   double depth_scale, std::vector<int>* votes, std::vector<int>* consistent);
-  // Adds the map points of the admitted frame's released keypoints to their identity's record.
   // A frame without depth (HeldKeypoints::depth_skipped) measures nothing: every instance seen
   // keeps its standing, its points and its tracks' history.
   StaticInstanceVerdicts Carry(const frontend::HeldKeypoints& held,
                                const std::vector<MapPoint*>& released_points);
+  // Ends the admitted frame: only the identities in these records are remembered, and its tracks
+  // become the previous frame's.
+  void EndFrame(std::map<int, int>&& static_frames, std::map<int, std::vector<MapPoint*>>&& points);
+  // Adds the map points of the admitted frame's released keypoints to their identity's record.
   void RecordReleasedPoints(const frontend::HeldKeypoints& held,
                             const std::vector<MapPoint*>& released_points);
   int Cull(int identity, Map* map);
