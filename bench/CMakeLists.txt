@@ -49,3 +49,9 @@ set_target_properties(rgbd_odometry_baseline PROPERTIES RUNTIME_OUTPUT_DIRECTORY
 add_executable(backend_variants_bench backend_variants_bench.cc)
 target_link_libraries(backend_variants_bench PRIVATE dropd::app CLI11::CLI11 yaml-cpp dropd_compile_options)
 set_target_properties(backend_variants_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Person recall of the front end's dynamic masks (segmentation_every, carried masks, async
+# segmentation) against a synthetic sequence's rendered instance masks.
+add_executable(mask_recall_bench mask_recall_bench.cc)
+target_link_libraries(mask_recall_bench PRIVATE dropd::system CLI11::CLI11 dropd_compile_options)
+set_target_properties(mask_recall_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -35,13 +35,12 @@ keypoints:
     # 640x480 frame) and the same coverage at a budget of 1000; loses the two coarsest octaves
     # (scale range 1.44 instead of 2.07), i.e. some robustness to fast zoom.
     num_levels: 3
-    # Key.Net's score maps from the image downscaled by 1.44, each keypoint still a
-    # full-resolution one: Key.Net 83 -> 45 ms per fr1/xyz frame, a quarter less CPU per frame,
-    # with the same keypoint repeatability (docs/benchmarks.md "2026-12-18, stop 15"). With
-    # depth_every below, sim3 ATE stays within 5 % on fr1/xyz and walking_people; on loop_room
-    # it is -2 % threaded but +24 % sequential, one run each (docs/benchmarks.md "Depth on every
-    # Nth frame").
-    score_scale: 1.44
+    # Key.Net's score maps from the image downscaled by 1.2, each keypoint still a
+    # full-resolution one: Key.Net ~58 -> ~43 ms per frame; with depth_every below 15.3-16.4 FPS
+    # on fr1/xyz, walking_people and loop_room (docs/benchmarks.md "2026-12-25, stop 26"). 1.44
+    # gives ~18 FPS but costs loop_room a third more sim3 ATE over three seeds (+32 %, 1.2: +12 %,
+    # 1.0: -5 %, at ~13 FPS; why the coarser map costs there is not established).
+    score_scale: 1.2
 frontend:
   num_threads: 3             # one worker per module (the default; faster than 2 on two cores)
   # YOLO-seg on every third frame only (~225 ms of ~500 ms CPU per frame at 640x640); the two
@@ -56,6 +55,8 @@ frontend:
   # FastDepth (docs/benchmarks.md "Depth on every Nth frame"), and a keyframe may come a frame or
   # two later than it would with depth on every frame.
   depth_every: 3
+  # (frontend.stagger_depth is on by default: the periodic depth moves one frame early, off the
+  # segmenter's frames; no FPS change measurable on two cores, docs/benchmarks.md.)
   # Not on: `async_segmentation: true` (YOLO in the background, masks adopted when ready) gave
   # +1-3 % FPS here: on two cores the pipeline is CPU-bound, not held up by YOLO's wait
   # (docs/benchmarks.md "Depth on every Nth frame").

@@ -52,8 +52,14 @@ keypoints:
   keynet: {score_scale: 1.44, refine_radius_px: 2, refine_method: shi_tomasi, refine_block_radius_px: 2}
 depth_error:
   scale_cv: 0.2
+frontend: {depth_every: 3, stagger_depth: false, async_segmentation: true, segmentation_every: 3}
 )");
   const RunConfig c = LoadRunConfig(path.string());
+  EXPECT_EQ(c.frontend.depth_every, 3);
+  EXPECT_FALSE(c.frontend.stagger_depth);
+  EXPECT_TRUE(c.frontend.async_segmentation);
+  EXPECT_EQ(c.frontend.segmentation_every, 3);
+  EXPECT_EQ(RunConfigToJson(c)["frontend"]["stagger_depth"], false);
   EXPECT_DOUBLE_EQ(c.depth.network.min_valid_weight, 0.25);
   EXPECT_FALSE(c.depth.network.normalization.rgb);
   EXPECT_DOUBLE_EQ(c.depth.network.normalization.mean[2], 0.406);

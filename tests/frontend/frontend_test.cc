@@ -5,10 +5,13 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <future>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "common/rect_instance.h"
 #include "dropd/core/camera_presets.h"
@@ -107,6 +110,7 @@ struct Setup {
   bool depth_sensor = true;
   int* depth_calls = nullptr;
   bool async_segmentation = false;
+  bool stagger_depth = true;
   std::function<std::unique_ptr<perception::InstanceSegmenter>()> make_segmenter = nullptr;
 };
 
@@ -121,6 +125,7 @@ std::unique_ptr<Frontend> MakeFrontend(const Setup& s) {
   options.hold_masked_keypoints = s.hold_masked;
   options.depth_every = s.depth_every;
   options.async_segmentation = s.async_segmentation;
+  options.stagger_depth = s.stagger_depth;
   std::unique_ptr<perception::KeypointDetector> detector;
   if (s.orb) {
     detector = std::make_unique<perception::OrbDetector>(perception::OrbDetector::Options{});
@@ -400,6 +405,49 @@ TEST(FrontendTest, DepthEveryRetriesAFailedPredictionOnTheNextFrame) {
                                 .depth_calls = &calls});
   const io::InputFrame frame = TexturedFrame({640, 480});
   for (int i = 0; i < 3; ++i) EXPECT_FALSE(frontend->Process(frame).depth_skipped);
+  EXPECT_EQ(calls, 3);
+}
+
+// frontend.stagger_depth: with depth and segmentation both on every third frame, the periodic
+// depth moves one frame early once, off the segmenter's frames (0 3 6 9 -> depth 0 2 5 8), and
+// then keeps every third frame; a back-end request is still served on the next frame. Off, the
+// two networks share frames 0 3 6 9. The mask of each frame is the same either way.
+TEST(FrontendTest, StaggeredDepthAvoidsTheSegmenterFramesWithoutRunningMoreOften) {
+  const auto schedule = [](bool stagger, int request_before) {
+    int depth_calls = 0;
+    int segmenter_calls = 0;
+    auto frontend = MakeFrontend({.segmentation_every = 3,
+                                  .segmenter_calls = &segmenter_calls,
+                                  .depth_every = 3,
+                                  .depth_sensor = false,
+                                  .depth_calls = &depth_calls,
+                                  .stagger_depth = stagger});
+    const io::InputFrame frame = TexturedFrame({640, 480});
+    std::string depth, segmented;
+    for (int i = 0; i < 12; ++i) {
+      if (i == request_before) frontend->RequestDepth();
+      const int before = segmenter_calls;
+      const FeatureFrame out = frontend->Process(frame);
+      if (!out.depth_skipped) depth += std::to_string(i) + " ";
+      if (segmenter_calls > before) segmented += std::to_string(i) + " ";
+      EXPECT_GT(out.num_removed_dynamic, 0) << i;  // every frame has a mask
+    }
+    EXPECT_EQ(static_cast<int>(std::count(depth.begin(), depth.end(), ' ')), depth_calls);
+    return std::make_pair(depth, segmented);
+  };
+  EXPECT_EQ(schedule(true, -1),
+            std::make_pair(std::string("0 2 5 8 11 "), std::string("0 3 6 9 ")));
+  EXPECT_EQ(schedule(false, -1), std::make_pair(std::string("0 3 6 9 "), std::string("0 3 6 9 ")));
+  // A request on frame 6 (a segmenter frame) is honoured there; the next periodic depth, due on
+  // frame 9 with the segmenter, comes on frame 8.
+  EXPECT_EQ(schedule(true, 6).first, "0 2 5 6 8 11 ");
+  // Periods that do not divide each other are left alone: moving depth early would only make it
+  // more frequent.
+  int calls = 0;
+  auto uneven = MakeFrontend(
+      {.segmentation_every = 2, .depth_every = 3, .depth_sensor = false, .depth_calls = &calls});
+  const io::InputFrame frame = TexturedFrame({640, 480});
+  for (int i = 0; i < 9; ++i) uneven->Process(frame);
   EXPECT_EQ(calls, 3);
 }
 

@@ -61,10 +61,28 @@ bool Frontend::SegmentThisFrame() const {
   return frames_since_mask_ < 0 || frames_since_mask_ + 1 >= options_.segmentation_every;
 }
 
-bool Frontend::EstimateDepthThisFrame() {
+bool Frontend::EstimateDepthThisFrame(bool segmenting) {
   const bool requested = depth_requested_.exchange(false);
   if (options_.depth_every <= 1 || depth_->IsSensor()) return true;
-  return requested || frames_since_depth_ < 0 || frames_since_depth_ + 1 >= options_.depth_every;
+  if (requested || frames_since_depth_ < 0 || frames_since_depth_ + 1 >= options_.depth_every) {
+    return true;
+  }
+  return DepthMeetsSegmentationNext(segmenting);
+}
+
+bool Frontend::DepthMeetsSegmentationNext(bool segmenting) const {
+  const int d = options_.depth_every;
+  const int s = options_.segmentation_every;
+  // With other periods moving depth early would only make it more frequent.
+  if (!options_.stagger_depth || !segmenter_ || background_ || s <= 1 ||
+      (d % s != 0 && s % d != 0)) {
+    return false;
+  }
+  const bool depth_due_next = frames_since_depth_ + 2 >= d;
+  // A frame that segments now has a fresh mask, so the next one only carries it (s > 1); the
+  // carried-mask count was already advanced for this frame, so SegmentThisFrame() answers for
+  // the next one.
+  return depth_due_next && !segmenting && SegmentThisFrame();
 }
 
 void Frontend::RecordDepth(const ModuleOutputs& out, bool estimated) {
@@ -230,7 +248,7 @@ void Frontend::RunModules(const io::InputFrame& frame, const cv::Mat& gray, Modu
     out->labels = last_labels_;
     out->segmentation_ms = watch.ElapsedMs();
   }
-  const bool estimate_depth = EstimateDepthThisFrame();
+  const bool estimate_depth = EstimateDepthThisFrame(segment);
   out->depth_skipped = !estimate_depth;
   if (estimate_depth) running.push_back(pool_->Submit(depth_task));
   running.push_back(pool_->Submit(keypoint_task));

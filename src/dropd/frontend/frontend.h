@@ -67,6 +67,13 @@ class Frontend {
     // network's cost on the skipped frames (FastDepth is a third of the front end's CPU with
     // the fast settings, docs/benchmarks.md). Sensor depth is read on every frame.
     int depth_every = 1;
+    // With depth_every and segmentation_every both > 1 and one a multiple of the other, run a
+    // periodic depth one frame early when its due frame would also segment, so the two networks
+    // fall on different frames: each frame then runs Key.Net beside at most one other network,
+    // which two cores overlap better than three at once (docs/benchmarks.md). Depth is never
+    // later than without this and, with such periods, no more frequent after the first shift.
+    // Not with async_segmentation (the segmenter is off the frame's critical path there).
+    bool stagger_depth = true;
     // Keep the keypoints the class masks drop, with their instance, in FeatureFrame::held for the
     // back end's static-instance check (slam.static_instances, which sets this): a person who is
     // measured static keeps its features. Only segmented frames hold keypoints; a carried mask
@@ -110,7 +117,10 @@ class Frontend {
   bool Hold(const ModuleOutputs& modules, std::size_t i, FeatureFrame* frame) const;
   bool SegmentThisFrame() const;
   // Whether the depth module runs on this frame (depth_every); consumes a pending request.
-  bool EstimateDepthThisFrame();
+  // `segmenting`: the segmenter runs on this frame; called after this frame's mask bookkeeping.
+  bool EstimateDepthThisFrame(bool segmenting);
+  // Options::stagger_depth: the depth due on the next frame would meet the segmenter there.
+  bool DepthMeetsSegmentationNext(bool segmenting) const;
   void RecordDepth(const ModuleOutputs& out, bool estimated);
   void RecordMask(const ModuleOutputs& out);
   cv::Mat CarriedMask();

@@ -126,6 +126,7 @@ void ReadFrontend(const YamlReader& y, RunConfig* c) {
   y.Read("frontend.carried_mask_growth_px", &f.carried_mask_growth_px);
   y.Read("frontend.async_segmentation", &f.async_segmentation);
   y.Read("frontend.depth_every", &f.depth_every);
+  y.Read("frontend.stagger_depth", &f.stagger_depth);
 }
 
 }  // namespace

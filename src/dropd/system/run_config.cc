@@ -114,7 +114,8 @@ nlohmann::json RunConfigToJson(const RunConfig& c) {
                    {"segmentation_every", c.frontend.segmentation_every},
                    {"carried_mask_growth_px", c.frontend.carried_mask_growth_px},
                    {"async_segmentation", c.frontend.async_segmentation},
-                   {"depth_every", c.frontend.depth_every}};
+                   {"depth_every", c.frontend.depth_every},
+                   {"stagger_depth", c.frontend.stagger_depth}};
   const auto& s = c.slam;
   j["slam"] = {{"threaded", s.threaded},
                {"depth_scale_mode", slam::DepthScaleModeName(s.tracking.depth_scale.mode)},
