@@ -17,6 +17,7 @@
 
 #include <cstdio>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -48,10 +49,10 @@ struct Tally {
   int frames = 0;
   int frames_with_people = 0;
   int leaked_keypoints = 0;  // kept keypoints on a rendered person
-  int kept_keypoints = 0;
 };
 
-// Per rendered person instance: its pixels and how many of them the mask covers.
+// Adds one frame: each rendered person's pixels and how many of them the mask covers, the masked
+// area, and the kept keypoints that lie on a person.
 void CountFrame(const Args& args, const dropd::io::InputFrame& frame,
                 const dropd::frontend::FeatureFrame& out, Tally* t) {
   const cv::Mat& ids = frame.instance_mask;
@@ -90,7 +91,6 @@ void CountFrame(const Args& args, const dropd::io::InputFrame& frame,
       ++t->leaked_keypoints;
     }
   }
-  t->kept_keypoints += static_cast<int>(out.keypoints.size());
 }
 
 Tally RunOne(const Args& args, const std::string& config_path) {
