@@ -49,7 +49,7 @@ segmentation:
   box_units: pixels
   min_area_fraction: 0.01
 keypoints:
-  keynet: {score_scale: 1.44, refine_radius_px: 2, refine_method: shi_tomasi, refine_block_radius_px: 2}
+  keynet: {score_scale: 1.44, num_threads: 2, refine_radius_px: 2, refine_method: shi_tomasi, refine_block_radius_px: 2}
 depth_error:
   scale_cv: 0.2
 frontend: {depth_every: 3, stagger_depth: false, async_segmentation: true, segmentation_every: 3}
@@ -69,6 +69,8 @@ frontend: {depth_every: 3, stagger_depth: false, async_segmentation: true, segme
   EXPECT_EQ(c.segmentation.yolo.box_units, "pixels");
   EXPECT_DOUBLE_EQ(c.segmentation.selfie.min_area_fraction, 0.01);
   EXPECT_DOUBLE_EQ(c.keypoints.keynet.score_scale, 1.44);
+  EXPECT_EQ(c.keypoints.keynet.num_threads, 2);
+  EXPECT_EQ(RunConfigToJson(c)["keypoints"]["keynet_num_threads"], 2);
   EXPECT_EQ(c.keypoints.keynet.refinement.search_radius_px, 2);
   EXPECT_EQ(c.keypoints.keynet.refinement.method, "shi_tomasi");
   EXPECT_EQ(c.keypoints.keynet.refinement.block_radius_px, 2);
@@ -175,6 +177,24 @@ TEST(ConfigsTest, FreeDepthScaleOfThePoseOptimizerIsReadLoggedAndChecked) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("slam.pose_optimizer.depth_scale_log_sigma"),
               std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ConfigsTest, BackgroundNicenessIsReadLoggedAndChecked) {
+  EXPECT_EQ(LoadRunConfig("").slam.background_niceness, 0);  // off by default
+  const auto path = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "nice.yaml",
+                                              "slam: {background_niceness: 10}\n");
+  const RunConfig c = LoadRunConfig(path.string());
+  EXPECT_EQ(c.slam.background_niceness, 10);
+  EXPECT_EQ(RunConfigToJson(c)["slam"]["background_niceness"].get<int>(), 10);
+  const auto bad = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "bad_nice.yaml",
+                                             "slam: {background_niceness: 20}\n");
+  try {
+    LoadRunConfig(bad.string());
+    FAIL() << "accepted niceness 20";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("slam.background_niceness"), std::string::npos)
         << e.what();
   }
 }

@@ -7,6 +7,7 @@ dropd_add_test_suite(dropd_core_tests
     regular_file_test.cc
     statistics_test.cc
     thread_pool_test.cc
+    thread_priority_test.cc
     yaml_reader_test.cc
   LIBS
     dropd::core

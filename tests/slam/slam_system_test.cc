@@ -89,9 +89,14 @@ TEST(SlamSystemTest, ThreadedModeTracksAsWell) {
   world.depth_noise_rel = 0.005;
   SystemOptions options;
   options.threaded = true;
-  const RunResult run = RunSynthetic(world, options, 120);
-  EXPECT_EQ(run.lost, 0);
-  EXPECT_LT(RmsError(run), 0.01 * PathLength(run.truth));
+  // Also with the back-end threads at a lower priority (slam.background_niceness): they run
+  // later, never fewer times, so the result must hold as well.
+  for (const int niceness : {0, 10}) {
+    options.background_niceness = niceness;
+    const RunResult run = RunSynthetic(world, options, 120);
+    EXPECT_EQ(run.lost, 0) << "niceness " << niceness;
+    EXPECT_LT(RmsError(run), 0.01 * PathLength(run.truth)) << "niceness " << niceness;
+  }
 }
 
 TEST(SlamSystemTest, UndecodableFramesAreLostAndTrackingContinues) {

@@ -12,6 +12,7 @@ dropd_add_layer(core
     so3.cc
     statistics.cc
     thread_pool.cc
+    thread_priority.cc
     yaml_reader.cc
   DEPS
     Eigen3::Eigen

@@ -6,6 +6,7 @@
 
 #include "dropd/core/errors.h"
 #include "dropd/core/stopwatch.h"
+#include "dropd/core/thread_priority.h"
 #include "dropd/slam/triangulation.h"
 
 namespace dropd::slam {
@@ -266,9 +267,12 @@ void LocalMapper::CullRedundantKeyFrames(KeyFrame* keyframe) {
   stats_.culled_keyframes += culled;
 }
 
-void LocalMapper::Start() {
+void LocalMapper::Start(int niceness) {
   if (thread_.joinable()) return;
-  thread_ = std::thread([this] { Run(); });
+  thread_ = std::thread([this, niceness] {
+    LowerCurrentThreadPriority(niceness);
+    Run();
+  });
 }
 
 void LocalMapper::Enqueue(KeyFrame* keyframe) {

@@ -45,8 +45,8 @@ class LocalMapper {
   // Sequential mode: processes one keyframe completely on the caller's thread.
   void ProcessKeyFrame(KeyFrame* keyframe);
 
-  // Threaded mode.
-  void Start();
+  // Threaded mode; the mapping thread runs at `niceness` (core/thread_priority.h).
+  void Start(int niceness = 0);
   // Blocks while the queue is full (back-pressure on tracking).
   void Enqueue(KeyFrame* keyframe);
   // Waits until every queued keyframe is processed.

@@ -5,6 +5,7 @@
 #include <unordered_set>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/thread_priority.h"
 
 namespace dropd::slam {
 
@@ -254,11 +255,19 @@ void LoopCloser::LaunchGlobalBa() {
     gba_thread_.join();
   }
   gba_abort_ = false;
-  gba_thread_ = std::thread([this] { RunGlobalBa(nullptr); });
+  gba_thread_ = std::thread([this] {
+    LowerCurrentThreadPriority(niceness_);
+    RunGlobalBa(nullptr);
+  });
 }
 
-void LoopCloser::Start() {
-  if (!thread_.joinable()) thread_ = std::thread([this] { Run(); });
+void LoopCloser::Start(int niceness) {
+  if (thread_.joinable()) return;
+  niceness_ = niceness;
+  thread_ = std::thread([this] {
+    LowerCurrentThreadPriority(niceness_);
+    Run();
+  });
 }
 
 void LoopCloser::Enqueue(KeyFrame* keyframe) {

@@ -52,8 +52,9 @@ class LoopCloser {
   // Sequential mode: detection, verification, correction and global BA on the caller's thread.
   void ProcessKeyFrame(KeyFrame* keyframe);
 
-  // Threaded mode: a loop thread fed by Enqueue, and global BA on a further thread.
-  void Start();
+  // Threaded mode: a loop thread fed by Enqueue, and global BA on a further thread, both at
+  // `niceness` (core/thread_priority.h).
+  void Start(int niceness = 0);
   void Enqueue(KeyFrame* keyframe);
   void WaitUntilIdle();
   void Stop();
@@ -110,6 +111,7 @@ class LoopCloser {
 
   std::mutex gba_mutex_;  // guards gba_thread_ (launched by the loop thread, joined by Finish)
   std::thread gba_thread_;
+  int niceness_ = 0;  // of both threads, set by Start
   std::atomic<bool> gba_running_{false};
   std::atomic<bool> correcting_{false};
   std::atomic<bool> gba_abort_{false};

@@ -5,12 +5,15 @@
 #include <map>
 
 #include "dropd/core/errors.h"
+#include "dropd/core/option_limits.h"
+#include "dropd/core/thread_priority.h"
 #include "dropd/slam/map_serializer.h"
 
 namespace dropd::slam {
 
 void SystemOptions::Check() const {
   if (keyframe_queue_capacity < 1) throw ConfigError("slam.keyframe_queue_capacity", "must be >= 1");
+  CheckIntRange("slam.background_niceness", background_niceness, 0, kMaxThreadNiceness);
   if (!(pyramid_scale_factor > 1.0)) throw ConfigError("slam.pyramid_scale_factor", "must be > 1");
   if (pyramid_levels < 1 || pyramid_levels > 16) throw ConfigError("slam.pyramid_levels", "must be in [1, 16]");
   if (!(grid_cell_px >= 1.0 && grid_cell_px <= 1024.0)) throw ConfigError("slam.grid_cell_px", "must be in [1, 1024] pixels");
@@ -85,8 +88,8 @@ SlamSystem::SlamSystem(const SystemOptions& options, const PinholeCamera& camera
     if (database_) database_->Erase(keyframe);
   });
   if (options_.threaded) {
-    mapper_->Start();
-    if (loop_closer_) loop_closer_->Start();
+    mapper_->Start(options_.background_niceness);
+    if (loop_closer_) loop_closer_->Start(options_.background_niceness);
   }
 }
 

@@ -20,6 +20,10 @@ struct SystemOptions {
   // false: tracking and local mapping alternate on the caller's thread (deterministic; tests).
   bool threaded = false;
   std::size_t keyframe_queue_capacity = 4;  // back-pressure on tracking when mapping lags
+  // Threaded mode: niceness of the local-mapping, loop-closing and global-BA threads (0 = as
+  // the caller's, up to 19), so that on a small CPU the kernel serves the front end and tracking
+  // first and the back end takes the CPU they leave (core/thread_priority.h).
+  int background_niceness = 0;
   double pyramid_scale_factor = 1.2;         // must match the keypoint detector's pyramid
   int pyramid_levels = 8;
   double grid_cell_px = 16.0;                // bucket size of the keypoint search grid

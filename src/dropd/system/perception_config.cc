@@ -69,6 +69,7 @@ void ReadKeypoints(const YamlReader& y, RunConfig* c) {
   y.Read("keypoints.keynet.score_threshold", &k.keynet.score_threshold);
   y.Read("keypoints.keynet.winograd", &k.keynet.winograd);
   y.Read("keypoints.keynet.score_scale", &k.keynet.score_scale);
+  y.Read("keypoints.keynet.num_threads", &k.keynet.num_threads);
   y.Read("keypoints.keynet.refine_radius_px", &k.keynet.refinement.search_radius_px);
   y.Read("keypoints.keynet.refine_method", &k.keynet.refinement.method);
   y.Read("keypoints.keynet.refine_block_radius_px", &k.keynet.refinement.block_radius_px);

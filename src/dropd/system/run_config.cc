@@ -106,6 +106,8 @@ nlohmann::json RunConfigToJson(const RunConfig& c) {
   j["keypoints"] = {{"detector", c.keypoints.detector},
                     {"budget", c.keypoints.budget},
                     {"keynet_nms_size", c.keypoints.keynet.nms_size},
+                    {"keynet_score_scale", c.keypoints.keynet.score_scale},
+                    {"keynet_num_threads", c.keypoints.keynet.num_threads},
                     {"selection", c.keypoints.selection.mode}};
   j["segmentation"] = {{"model", c.segmentation.model}};
   j["masking"] = {{"dynamic_classes", c.masking.dynamic_classes},
@@ -117,28 +119,31 @@ nlohmann::json RunConfigToJson(const RunConfig& c) {
                    {"depth_every", c.frontend.depth_every},
                    {"stagger_depth", c.frontend.stagger_depth}};
   const auto& s = c.slam;
-  j["slam"] = {{"threaded", s.threaded},
-               {"depth_scale_mode", slam::DepthScaleModeName(s.tracking.depth_scale.mode)},
-               {"depth_scale_global_factor", s.tracking.depth_scale.global_factor},
-               {"depth_scale_smoothing", s.tracking.depth_scale.smoothing},
-               {"depth_scale_follow_after_travel", s.tracking.depth_scale.follow_after_travel},
-               {"depth_scale_follow_from_start_relative_sigma",
-                s.tracking.depth_scale.follow_from_start_relative_sigma},
-               {"close_depth_on_raw", s.tracking.close_depth_on_raw},
-               {"pose_depth_residuals", s.tracking.pose_depth_residuals},
-               {"pose_depth_scale_log_sigma", s.tracking.pose.depth_scale_log_sigma},
-               {"local_ba", s.mapping.local_ba},
-               {"depth_priors", s.mapping.ba.use_depth_priors},
-               {"sensor_depth_sigma", {s.depth_noise.sensor_min_sigma, s.depth_noise.sensor_quadratic}},
-               {"predicted_depth_sigma", {s.depth_noise.predicted_min_sigma, s.depth_noise.predicted_relative}},
-               {"predicted_depth_sigma_from_model", s.depth_noise.predicted_relative_from_model},
-               {"depth_weighting", slam::DepthWeightingName(s.depth_noise.weighting)},
-               {"depth_loss", slam::DepthPriorLossName(s.depth_noise.loss)},
-               {"depth_cauchy_scale", s.depth_noise.cauchy_scale},
-               {"predicted_depth_correlation", s.depth_noise.predicted_correlation},
-               {"depth_reliability", s.tracking.depth_reliability.enabled},
-               {"motion_check", s.tracking.motion_check.enabled},
-               {"static_instances", s.static_instances.enabled}};
+  j["slam"] = {
+      {"threaded", s.threaded},
+      {"background_niceness", s.background_niceness},
+      {"depth_scale_mode", slam::DepthScaleModeName(s.tracking.depth_scale.mode)},
+      {"depth_scale_global_factor", s.tracking.depth_scale.global_factor},
+      {"depth_scale_smoothing", s.tracking.depth_scale.smoothing},
+      {"depth_scale_follow_after_travel", s.tracking.depth_scale.follow_after_travel},
+      {"depth_scale_follow_from_start_relative_sigma",
+       s.tracking.depth_scale.follow_from_start_relative_sigma},
+      {"close_depth_on_raw", s.tracking.close_depth_on_raw},
+      {"pose_depth_residuals", s.tracking.pose_depth_residuals},
+      {"pose_depth_scale_log_sigma", s.tracking.pose.depth_scale_log_sigma},
+      {"local_ba", s.mapping.local_ba},
+      {"depth_priors", s.mapping.ba.use_depth_priors},
+      {"sensor_depth_sigma", {s.depth_noise.sensor_min_sigma, s.depth_noise.sensor_quadratic}},
+      {"predicted_depth_sigma",
+       {s.depth_noise.predicted_min_sigma, s.depth_noise.predicted_relative}},
+      {"predicted_depth_sigma_from_model", s.depth_noise.predicted_relative_from_model},
+      {"depth_weighting", slam::DepthWeightingName(s.depth_noise.weighting)},
+      {"depth_loss", slam::DepthPriorLossName(s.depth_noise.loss)},
+      {"depth_cauchy_scale", s.depth_noise.cauchy_scale},
+      {"predicted_depth_correlation", s.depth_noise.predicted_correlation},
+      {"depth_reliability", s.tracking.depth_reliability.enabled},
+      {"motion_check", s.tracking.motion_check.enabled},
+      {"static_instances", s.static_instances.enabled}};
   j["eval"] = {{"max_difference", c.eval.max_difference}, {"offset", c.eval.offset}};
   return j;
 }

@@ -245,6 +245,7 @@ void ReadSlamOptions(const YamlReader& yaml, slam::SystemOptions* options,
     if (capacity < 1) throw ConfigError("slam.keyframe_queue_capacity", "must be >= 1");
     options->keyframe_queue_capacity = static_cast<std::size_t>(capacity);
   }
+  yaml.Read("slam.background_niceness", &options->background_niceness);
   yaml.Read("slam.pyramid_scale_factor", &options->pyramid_scale_factor);
   yaml.Read("slam.pyramid_levels", &options->pyramid_levels);
   yaml.Read("slam.grid_cell_px", &options->grid_cell_px);
