@@ -39,7 +39,8 @@ keypoints:
     # full-resolution one: Key.Net ~58 -> ~43 ms per frame; with depth_every below 15.3-16.4 FPS
     # on fr1/xyz, walking_people and loop_room (docs/benchmarks.md "2026-12-25, stop 26"). 1.44
     # gives ~18 FPS but costs loop_room a third more sim3 ATE over three seeds (+32 %, 1.2: +12 %,
-    # 1.0: -5 %, at ~13 FPS); over six seeds 1.2 costs +10 %, sequential or threaded ("stop 27").
+    # 1.0: -5 %, at ~13 FPS). Over six seeds 1.2 costs +10 % summed, and its threaded runs fail
+    # more often: 4 of 18 end at 8.7-17.6 mm, the old settings' worst of 12 at 6.8 ("stop 27").
     # Why the coarser map costs there is not established.
     score_scale: 1.2
 frontend:
