@@ -6,9 +6,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "app/config_error_expectation.h"
 #include "common/test_env.h"
-#include "dropd/system/run_config.h"
 #include "dropd/core/errors.h"
+#include "dropd/system/run_config.h"
 
 namespace dropd::app {
 namespace {
@@ -107,14 +108,7 @@ slam:
   EXPECT_EQ(r.min_point_observations, 2);
   EXPECT_DOUBLE_EQ(r.temporal_smoothing, 0.3);
   EXPECT_DOUBLE_EQ(r.max_factor, 3.0);
-  const auto bad = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "bad.yaml",
-                                             "slam: {depth_prior: trusting}\n");
-  try {
-    LoadRunConfig(bad.string());
-    FAIL() << "accepted an unknown depth prior";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("slam.depth_prior"), std::string::npos) << e.what();
-  }
+  ExpectConfigErrorFor("slam: {depth_prior: trusting}\n", "slam.depth_prior");
 }
 
 TEST(ConfigsTest, DepthScaleKeysReachTheTrackerAndShippedMapConsistentFilesKeepTheirSmoothing) {
@@ -188,15 +182,7 @@ TEST(ConfigsTest, BackgroundNicenessIsReadLoggedAndChecked) {
   const RunConfig c = LoadRunConfig(path.string());
   EXPECT_EQ(c.slam.background_niceness, 10);
   EXPECT_EQ(RunConfigToJson(c)["slam"]["background_niceness"].get<int>(), 10);
-  const auto bad = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "bad_nice.yaml",
-                                             "slam: {background_niceness: 20}\n");
-  try {
-    LoadRunConfig(bad.string());
-    FAIL() << "accepted niceness 20";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("slam.background_niceness"), std::string::npos)
-        << e.what();
-  }
+  ExpectConfigErrorFor("slam: {background_niceness: 20}\n", "slam.background_niceness");
 }
 
 TEST(ConfigsTest, CommandLineDepthPriorStandsInForTheFilesPresetNotForItsKeys) {
@@ -240,46 +226,15 @@ slam:
   EXPECT_DOUBLE_EQ(s.min_static_share, 0.9);
   EXPECT_EQ(s.min_static_frames, 8);
   EXPECT_TRUE(s.release_margin);
-  const auto bad = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "bad_s.yaml",
-                                             "slam: {static_instances: {depth_ratio: 1.5}}\n");
-  try {
-    LoadRunConfig(bad.string());
-    FAIL() << "accepted depth_ratio 1.5";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("slam.static_instances.depth_ratio"), std::string::npos)
-        << e.what();
-  }
+  ExpectConfigErrorFor("slam: {static_instances: {depth_ratio: 1.5}}\n",
+                       "slam.static_instances.depth_ratio");
 }
 
 TEST(ConfigsTest, BadPerceptionValuesNameTheKey) {
-  const auto dir = dropd::testing::ScratchDir();
-  const auto mean =
-      dropd::testing::WriteFile(dir / "mean.yaml", "depth: {normalization: {mean: [0.5, 0.5]}}\n");
-  try {
-    LoadRunConfig(mean.string());
-    ADD_FAILURE() << "two-channel mean accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("depth.normalization.mean"), std::string::npos)
-        << e.what();
-  }
-  const auto unknown =
-      dropd::testing::WriteFile(dir / "unknown.yaml", "depth_error: {scale_cvv: 0.1}\n");
-  try {
-    LoadRunConfig(unknown.string());
-    ADD_FAILURE() << "misspelt depth_error key accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("depth_error.scale_cvv"), std::string::npos) << e.what();
-  }
+  ExpectConfigErrorFor("depth: {normalization: {mean: [0.5, 0.5]}}\n", "depth.normalization.mean");
+  ExpectConfigErrorFor("depth_error: {scale_cvv: 0.1}\n", "depth_error.scale_cvv");
   // Masking options are checked when the file is read, not first when the filter is built.
-  const auto classes =
-      dropd::testing::WriteFile(dir / "classes.yaml", "masking: {dynamic_classes: [persn]}\n");
-  try {
-    LoadRunConfig(classes.string());
-    ADD_FAILURE() << "unknown dynamic class accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("masking.dynamic_classes"), std::string::npos)
-        << e.what();
-  }
+  ExpectConfigErrorFor("masking: {dynamic_classes: [persn]}\n", "masking.dynamic_classes");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "app/config_error_expectation.h"
 #include "common/test_env.h"
 #include "dropd/core/errors.h"
 #include "dropd/core/resource_paths.h"
@@ -81,16 +82,6 @@ TEST(PaperConfigsTest, KeypointKeysReachTheDetectors) {
   const auto* orb = dynamic_cast<const perception::OrbDetector*>(orb_detector.get());
   ASSERT_NE(orb, nullptr);
   EXPECT_EQ(orb->options().selection.mode, perception::kSelectionStrongest);
-}
-
-void ExpectConfigErrorFor(const std::string& yaml, const std::string& key) {
-  const auto path = dropd::testing::WriteFile(dropd::testing::ScratchDir() / "bad.yaml", yaml);
-  try {
-    LoadRunConfig(path.string());
-    ADD_FAILURE() << "accepted: " << yaml;
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.key(), key) << e.what();
-  }
 }
 
 TEST(PaperConfigsTest, BadPaperKeysAreRejectedAtLoadNamingTheKey) {
